@@ -1,0 +1,1 @@
+//! Placeholder; the aircraft crate is being written.
