@@ -1,1 +1,19 @@
-//! dhm-core
+//! # dhm-core — the human
+//!
+//! Spatial algebra ([`spatial`]), the kinematic tree ([`Model`], [`Data`], [`State`]), the
+//! rigid-body algorithms ([`algo`]: forward kinematics, Jacobians, RNEA, ABA, CRBA, energy), the
+//! built-in human ([`anthropometry`]) and URDF import/export ([`urdf`]).
+//!
+//! Conventions: SI units and radians; spatial vectors `[angular; linear]`; transforms named
+//! `a_from_b`; human frames x forward, y left, z up in the upright reference posture.
+#![warn(missing_docs)]
+
+pub mod algo;
+pub mod error;
+pub mod math;
+pub mod model;
+pub mod samples;
+pub mod spatial;
+
+pub use error::{DimError, ModelError, NonFiniteError};
+pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};

@@ -1,0 +1,98 @@
+//! Articulated-body algorithm: forward dynamics `q̈ = FD(q, q̇, τ, base, fext)` in O(n)
+//! (RBDA Table 7.1).
+//!
+//! Pass 1: twists `vᵢ`, velocity products `cᵢ = vᵢ × s q̇`, `IAᵢ = Iᵢ`,
+//! `pAᵢ = vᵢ ×* Iᵢ vᵢ − fextᵢ`. Pass 2 (leaves to root): `U = IA s`, `D = sᵀU`,
+//! `u = τ − sᵀpA`, `Ia = IA − U Uᵀ/D`, `pa = pA + Ia c + U u/D`, accumulated into the parent.
+//! Fixed joints pass `IA` and `pA + IA c` on whole. Pass 3: `a = x⁻¹ a_λ + c`,
+//! `q̈ = (u − Uᵀa)/D`, `a += s q̈`. Output: `data.ddq` [rad/s²].
+
+use super::{check_fext, check_q, check_v, joint_axis};
+use crate::error::DimError;
+use crate::math::{DVec, Vec3, Vec6};
+use crate::model::{BaseMotion, Data, Model};
+use crate::spatial::{transform_articulated_to_parent, Force, Motion};
+
+/// Joint accelerations under torques `tau` at `(q, v)`, given the base motion and external
+/// wrenches (`fext[i]` on body i, body frame, about its origin).
+pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, tau: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
+    check_q(model, q)?;
+    check_v(model, "v", v)?;
+    check_v(model, "tau", tau)?;
+    check_fext(model, fext)?;
+    let bodies = model.bodies();
+    for (i, b) in bodies.iter().enumerate() {
+        let ax = joint_axis(&b.joint.kind);
+        let qi = b.dof.map_or(0.0, |d| q[d]);
+        let x = super::kinematics::joint_transform(&b.joint.parent_from_joint, ax, qi);
+        data.parent_from_body[i] = x;
+        let (vp, wp) = match b.parent {
+            Some(p) => (data.v[p.0], data.world_from_body[p.0]),
+            None => (base.velocity, base.world_from_base),
+        };
+        data.world_from_body[i] = wp * x;
+        let mut vi = x.inv_act_motion(&vp);
+        let mut ci = Motion::zero();
+        if let (Some(d), Some(ax)) = (b.dof, ax) {
+            let sqd = Motion::new(ax * v[d], Vec3::zeros());
+            vi += sqd;
+            ci = vi.cross_motion(&sqd);
+        }
+        data.v[i] = vi;
+        data.c[i] = ci;
+        data.ia[i] = b.inertia.to_matrix();
+        let mut pa = vi.cross_force(&b.inertia.mul_motion(&vi));
+        if let Some(fe) = fext {
+            pa -= fe[i];
+        }
+        data.pa[i] = pa;
+    }
+    for i in (0..bodies.len()).rev() {
+        let b = &bodies[i];
+        let ia = data.ia[i];
+        let ci = data.c[i].to_vec6();
+        let (ia_pass, pa_pass) = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(ax)) => {
+                // U = IA s with s = [axis; 0]: the first three columns of IA times the axis.
+                let u_vec: Vec6 = ia.fixed_columns::<3>(0) * ax;
+                let dd = ax.dot(&u_vec.fixed_rows::<3>(0));
+                let uu = tau[d] - ax.dot(&data.pa[i].angular);
+                data.u_vec[i] = u_vec;
+                data.d[i] = dd;
+                data.u[i] = uu;
+                if b.parent.is_none() {
+                    continue;
+                }
+                let ia_a = ia - u_vec * u_vec.transpose() / dd;
+                let pa = data.pa[i].to_vec6() + ia_a * ci + u_vec * (uu / dd);
+                (ia_a, pa)
+            }
+            _ => {
+                if b.parent.is_none() {
+                    continue;
+                }
+                (ia, data.pa[i].to_vec6() + ia * ci)
+            }
+        };
+        if let Some(p) = b.parent {
+            let x = &data.parent_from_body[i];
+            data.ia[p.0] += transform_articulated_to_parent(&ia_pass, x);
+            let fp = x.act_force(&Force::from_vec6(&pa_pass));
+            data.pa[p.0] += fp;
+        }
+    }
+    for (i, b) in bodies.iter().enumerate() {
+        let ap = match b.parent {
+            Some(p) => data.a[p.0],
+            None => base.acceleration,
+        };
+        let mut ai = data.parent_from_body[i].inv_act_motion(&ap) + data.c[i];
+        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+            let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) / data.d[i];
+            data.ddq[d] = qdd;
+            ai.angular += ax * qdd;
+        }
+        data.a[i] = ai;
+    }
+    Ok(&data.ddq)
+}

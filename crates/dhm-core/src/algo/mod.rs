@@ -1,0 +1,59 @@
+//! Rigid-body algorithms, one per file, in Featherstone's spatial notation (RBDA, 2008).
+//!
+//! All take the [`Model`](crate::Model), its [`Data`](crate::Data) workspace and a
+//! [`BaseMotion`](crate::BaseMotion) (pose, twist and acceleration of the base, gravity folded
+//! in), check sizes, write their results into `Data` and allocate nothing.
+//!
+//! | symbol | meaning |
+//! | --- | --- |
+//! | `s` | joint motion subspace `[axis; 0]` (revolute joint at the body origin) |
+//! | `x` | `parent_from_body` (the inverse of Featherstone's `ⁱX_λ(i)`) |
+//! | `v`, `a` | body twist and spatial acceleration, body frame |
+//! | `fext` | external wrench on each body, body frame, about the body origin |
+
+pub mod aba;
+pub mod crba;
+pub mod energy;
+pub mod jacobian;
+pub mod kinematics;
+pub mod rnea;
+
+pub use aba::aba;
+pub use crba::{crba, nonlinear_effects};
+pub use energy::{center_of_mass, kinetic_energy, potential_energy};
+pub use jacobian::{frame_jacobian, ReferenceFrame};
+pub use kinematics::{forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration, frame_velocity, update_frame_placements};
+pub use rnea::rnea;
+
+use crate::error::{check_len, DimError};
+use crate::math::{DVec, Vec3};
+use crate::model::{JointKind, Model};
+use crate::spatial::{Force, Motion};
+
+/// The motion subspace of a joint, or `None` for a fixed joint.
+#[inline]
+pub(crate) fn joint_axis(kind: &JointKind) -> Option<&Vec3> {
+    match kind {
+        JointKind::Revolute { axis } => Some(axis),
+        JointKind::Fixed => None,
+    }
+}
+
+/// `s · qd` as a motion.
+#[inline]
+pub(crate) fn axis_motion(axis: &Vec3, qd: f64) -> Motion {
+    Motion::new(axis * qd, Vec3::zeros())
+}
+
+pub(crate) fn check_q(model: &Model, q: &DVec) -> Result<(), DimError> {
+    check_len("q", model.nq(), q.len())
+}
+pub(crate) fn check_v(model: &Model, what: &'static str, v: &DVec) -> Result<(), DimError> {
+    check_len(what, model.nv(), v.len())
+}
+pub(crate) fn check_fext(model: &Model, fext: Option<&[Force]>) -> Result<(), DimError> {
+    match fext {
+        Some(f) => check_len("fext (one wrench per body)", model.num_bodies(), f.len()),
+        None => Ok(()),
+    }
+}

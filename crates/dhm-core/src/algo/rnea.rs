@@ -1,0 +1,68 @@
+//! Recursive Newton–Euler algorithm: inverse dynamics `τ = ID(q, q̇, q̈, base, fext)`
+//! (RBDA Table 5.1).
+//!
+//! Forward pass: body twists and accelerations (with the base's, gravity folded in); body
+//! forces `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ − fextᵢ`. Backward pass: `τᵢ = sᵢᵀ fᵢ`,
+//! `f_λ += x fᵢ`. Output: `data.tau`, length nv [N·m].
+
+use super::{axis_motion, check_fext, check_q, check_v, joint_axis};
+use crate::error::DimError;
+use crate::math::DVec;
+use crate::model::{BaseMotion, Data, Model};
+use crate::spatial::Force;
+
+/// Joint torques that produce accelerations `a` at `(q, v)`, given the base motion and external
+/// wrenches (`fext[i]` on body i, body frame, about its origin; `None` for none).
+pub fn rnea<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
+    check_v(model, "a", a)?;
+    rnea_impl(model, data, base, q, v, Some(a), fext)
+}
+
+/// RNEA with `a = 0` when `a` is `None` (nonlinear effects), without allocating a zero vector.
+pub(crate) fn rnea_impl<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: Option<&DVec>, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
+    check_q(model, q)?;
+    check_v(model, "v", v)?;
+    check_fext(model, fext)?;
+    let bodies = model.bodies();
+    for (i, b) in bodies.iter().enumerate() {
+        let ax = joint_axis(&b.joint.kind);
+        let qi = b.dof.map_or(0.0, |d| q[d]);
+        let x = super::kinematics::joint_transform(&b.joint.parent_from_joint, ax, qi);
+        data.parent_from_body[i] = x;
+        let (vp, ap, wp) = match b.parent {
+            Some(p) => (data.v[p.0], data.a[p.0], data.world_from_body[p.0]),
+            None => (base.velocity, base.acceleration, base.world_from_base),
+        };
+        data.world_from_body[i] = wp * x;
+        let mut vi = x.inv_act_motion(&vp);
+        let mut ai = x.inv_act_motion(&ap);
+        if let (Some(d), Some(ax)) = (b.dof, ax) {
+            let sqd = axis_motion(ax, v[d]);
+            vi += sqd;
+            ai += vi.cross_motion(&sqd);
+            if let Some(a) = a {
+                ai.angular += ax * a[d];
+            }
+        }
+        data.v[i] = vi;
+        data.a[i] = ai;
+        let inertia = &b.inertia;
+        let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        if let Some(fe) = fext {
+            fi -= fe[i];
+        }
+        data.f[i] = fi;
+    }
+    for i in (0..bodies.len()).rev() {
+        let b = &bodies[i];
+        let fi = data.f[i];
+        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+            data.tau[d] = ax.dot(&fi.angular);
+        }
+        if let Some(p) = b.parent {
+            let fp = data.parent_from_body[i].act_force(&fi);
+            data.f[p.0] += fp;
+        }
+    }
+    Ok(&data.tau)
+}

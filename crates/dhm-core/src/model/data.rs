@@ -1,0 +1,75 @@
+//! The preallocated workspace of the algorithms (Pinocchio's `Data`, MuJoCo's `mjData`).
+
+use super::Model;
+use crate::math::{DMat, DVec, Mat6, Mat6x, Real, Vec6};
+use crate::spatial::{Force, Inertia, Motion, SpatialTransform};
+
+/// Workspace and results of the algorithms. Made once by [`Model::make_data`]; no algorithm
+/// allocates afterwards. Per-body vectors have one entry per body, in the model's body order.
+#[derive(Clone, Debug)]
+pub struct Data {
+    /// `parent_from_body` at the current q (root bodies: `base_from_body`).
+    pub parent_from_body: Vec<SpatialTransform>,
+    /// `world_from_body` at the current q and base pose.
+    pub world_from_body: Vec<SpatialTransform>,
+    /// `world_from_frame` of each operational frame (after [`crate::algo::update_frame_placements`]).
+    pub world_from_frame: Vec<SpatialTransform>,
+    /// Body twists in body frames [rad/s, m/s], base motion included.
+    pub v: Vec<Motion>,
+    /// Body spatial accelerations in body frames, base acceleration and gravity included.
+    pub a: Vec<Motion>,
+    /// Body forces (RNEA) in body frames [N·m, N].
+    pub f: Vec<Force>,
+    /// Velocity-product accelerations `c = v × s q̇` (ABA), body frames.
+    pub c: Vec<Motion>,
+    /// Articulated-body inertias (ABA), body frames.
+    pub ia: Vec<Mat6>,
+    /// Articulated bias forces (ABA), body frames.
+    pub pa: Vec<Force>,
+    /// `U = IA s` per body (ABA).
+    pub u_vec: Vec<Vec6>,
+    /// `D = sᵀ U` per body (ABA).
+    pub d: Vec<Real>,
+    /// `u = τ − sᵀ pA` per body (ABA).
+    pub u: Vec<Real>,
+    /// Composite rigid-body inertias (CRBA), body frames.
+    pub composite: Vec<Inertia>,
+    /// Joint torques [N·m] (RNEA output), length nv.
+    pub tau: DVec,
+    /// Joint accelerations [rad/s²] (ABA output), length nv.
+    pub ddq: DVec,
+    /// Joint-space mass matrix M [kg·m²], nv×nv, both triangles filled (CRBA output).
+    pub mass_matrix: DMat,
+    /// Nonlinear effects b = C q̇ + g [N·m], length nv.
+    pub nle: DVec,
+    /// A frame Jacobian, 6×nv, rows `[angular; linear]`.
+    pub jacobian: Mat6x,
+}
+
+impl Data {
+    /// Allocates a workspace for `model`.
+    pub fn new(model: &Model) -> Self {
+        let nb = model.num_bodies();
+        let nv = model.nv();
+        Self {
+            parent_from_body: vec![SpatialTransform::identity(); nb],
+            world_from_body: vec![SpatialTransform::identity(); nb],
+            world_from_frame: vec![SpatialTransform::identity(); model.frames().len()],
+            v: vec![Motion::zero(); nb],
+            a: vec![Motion::zero(); nb],
+            f: vec![Force::zero(); nb],
+            c: vec![Motion::zero(); nb],
+            ia: vec![Mat6::zeros(); nb],
+            pa: vec![Force::zero(); nb],
+            u_vec: vec![Vec6::zeros(); nb],
+            d: vec![0.0; nb],
+            u: vec![0.0; nb],
+            composite: vec![Inertia::zero(); nb],
+            tau: DVec::zeros(nv),
+            ddq: DVec::zeros(nv),
+            mass_matrix: DMat::zeros(nv, nv),
+            nle: DVec::zeros(nv),
+            jacobian: Mat6x::zeros(nv),
+        }
+    }
+}

@@ -1,0 +1,427 @@
+//! The immutable kinematic tree ([`Model`]), its builder, and the moving base.
+//!
+//! Topology (as in Pinocchio): every body has exactly one joint to its parent (or to the base,
+//! for a root body), so body `i` and joint `i` share the index [`BodyId`]. Revolute joints carry
+//! one degree of freedom each; fixed joints none. Bodies are stored parents-first.
+//!
+//! Frames: joint `i` sits at `parent_from_joint` in its parent's body frame; body `i`'s frame is
+//! the joint frame rotated by `q` about the joint axis: `parent_from_body(q) = parent_from_joint ·
+//! Rot(axis, q)`. A root body's "parent" is the base frame (see [`BaseMotion`]).
+
+mod base;
+mod data;
+mod state;
+mod subtree;
+
+pub use base::BaseMotion;
+pub use data::Data;
+pub use state::State;
+pub use subtree::SubModel;
+
+use crate::error::ModelError;
+use crate::math::{Real, Vec3};
+use crate::spatial::{Inertia, SpatialTransform};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// Index of a body (and of its parent joint).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct BodyId(pub usize);
+/// Index of an operational frame.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+pub struct FrameId(pub usize);
+
+/// The kind of a joint.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum JointKind {
+    /// One rotational DOF about `axis` (unit vector, joint frame = body frame axes).
+    Revolute {
+        /// Unit rotation axis.
+        axis: Vec3,
+    },
+    /// No DOF: the body is welded to its parent.
+    Fixed,
+}
+
+/// Position and torque limits of one revolute DOF.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct JointLimits {
+    /// Lower position limit [rad].
+    pub q_min: Real,
+    /// Upper position limit [rad].
+    pub q_max: Real,
+    /// Most negative torque the joint can produce [N·m] (≤ 0 for a muscle-driven joint).
+    pub tau_min: Real,
+    /// Most positive torque [N·m].
+    pub tau_max: Real,
+    /// Largest speed magnitude [rad/s] (informational; exported to URDF).
+    pub velocity: Real,
+}
+
+impl Default for JointLimits {
+    /// Unlimited: ±∞ everywhere.
+    fn default() -> Self {
+        Self { q_min: -Real::INFINITY, q_max: Real::INFINITY, tau_min: -Real::INFINITY, tau_max: Real::INFINITY, velocity: Real::INFINITY }
+    }
+}
+
+/// A joint: name, kind, placement in the parent body's frame and limits.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Joint {
+    /// Unique joint name (a DOF takes its joint's name).
+    pub name: String,
+    /// Revolute or fixed.
+    pub kind: JointKind,
+    /// Joint frame in the parent body's frame (or in the base frame for a root body).
+    pub parent_from_joint: SpatialTransform,
+    /// Limits (used by revolute joints only).
+    pub limits: JointLimits,
+}
+
+impl Joint {
+    /// A revolute joint about `axis` (normalised by the builder), unlimited.
+    pub fn revolute(name: impl Into<String>, parent_from_joint: SpatialTransform, axis: Vec3) -> Self {
+        Self { name: name.into(), kind: JointKind::Revolute { axis }, parent_from_joint, limits: JointLimits::default() }
+    }
+    /// A fixed joint.
+    pub fn fixed(name: impl Into<String>, parent_from_joint: SpatialTransform) -> Self {
+        Self { name: name.into(), kind: JointKind::Fixed, parent_from_joint, limits: JointLimits::default() }
+    }
+    /// Sets the position limits [rad].
+    pub fn with_position_limits(mut self, q_min: Real, q_max: Real) -> Self {
+        self.limits.q_min = q_min;
+        self.limits.q_max = q_max;
+        self
+    }
+    /// Sets the torque limits [N·m].
+    pub fn with_torque_limits(mut self, tau_min: Real, tau_max: Real) -> Self {
+        self.limits.tau_min = tau_min;
+        self.limits.tau_max = tau_max;
+        self
+    }
+    /// Sets the speed limit [rad/s].
+    pub fn with_velocity_limit(mut self, velocity: Real) -> Self {
+        self.limits.velocity = velocity;
+        self
+    }
+}
+
+/// A rigid body with its parent joint.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Body {
+    /// Unique body name.
+    pub name: String,
+    /// Parent body, or `None` for a body attached to the base.
+    pub parent: Option<BodyId>,
+    /// The joint to the parent.
+    pub joint: Joint,
+    /// Inertia in the body frame.
+    pub inertia: Inertia,
+    /// Index of the joint's DOF in q and v, if revolute.
+    pub dof: Option<usize>,
+}
+
+/// An operational frame fixed to a body (a grip point, a joint centre, …).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Unique frame name.
+    pub name: String,
+    /// The body it is fixed to.
+    pub body: BodyId,
+    /// Its placement in the body frame.
+    pub body_from_frame: SpatialTransform,
+}
+
+/// An immutable kinematic tree with inertias, limits and named frames.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct Model {
+    /// Model name.
+    pub name: String,
+    bodies: Vec<Body>,
+    frames: Vec<Frame>,
+    /// Body owning each DOF (length nv).
+    dof_body: Vec<BodyId>,
+    /// Children of each body.
+    children: Vec<Vec<BodyId>>,
+    /// For each body, the first DOF index of its subtree and one past the last (DOFs of a
+    /// subtree are contiguous because bodies are stored depth-first).
+    subtree_dofs: Vec<(usize, usize)>,
+    /// For each DOF, the nearest ancestor DOF (`usize::MAX` for none): the sparsity of M.
+    dof_parent: Vec<usize>,
+    body_names: HashMap<String, usize>,
+    joint_names: HashMap<String, usize>,
+    frame_names: HashMap<String, usize>,
+}
+
+impl Model {
+    /// Number of bodies.
+    pub fn num_bodies(&self) -> usize {
+        self.bodies.len()
+    }
+    /// Number of degrees of freedom (nq = nv; all joints are revolute or fixed).
+    pub fn nv(&self) -> usize {
+        self.dof_body.len()
+    }
+    /// Configuration size (= nv).
+    pub fn nq(&self) -> usize {
+        self.dof_body.len()
+    }
+    /// All bodies, parents first.
+    pub fn bodies(&self) -> &[Body] {
+        &self.bodies
+    }
+    /// One body.
+    pub fn body(&self, id: BodyId) -> &Body {
+        &self.bodies[id.0]
+    }
+    /// All operational frames.
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+    /// One frame.
+    pub fn frame(&self, id: FrameId) -> &Frame {
+        &self.frames[id.0]
+    }
+    /// Children of a body.
+    pub fn children(&self, id: BodyId) -> &[BodyId] {
+        &self.children[id.0]
+    }
+    /// The body that owns DOF `i`.
+    pub fn dof_body(&self, i: usize) -> BodyId {
+        self.dof_body[i]
+    }
+    /// The nearest ancestor DOF of DOF `i`, if any.
+    pub fn dof_parent(&self, i: usize) -> Option<usize> {
+        let p = self.dof_parent[i];
+        (p != usize::MAX).then_some(p)
+    }
+    /// DOF range `[start, end)` of the subtree rooted at `id` (contiguous).
+    pub fn subtree_dofs(&self, id: BodyId) -> std::ops::Range<usize> {
+        let (a, b) = self.subtree_dofs[id.0];
+        a..b
+    }
+    /// The joint of DOF `i`.
+    pub fn dof_joint(&self, i: usize) -> &Joint {
+        &self.bodies[self.dof_body[i].0].joint
+    }
+    /// Names of the DOFs (their joints' names), in q order.
+    pub fn dof_names(&self) -> impl Iterator<Item = &str> {
+        self.dof_body.iter().map(|b| self.bodies[b.0].joint.name.as_str())
+    }
+    /// Position and torque limits of DOF `i`.
+    pub fn dof_limits(&self, i: usize) -> &JointLimits {
+        &self.dof_joint(i).limits
+    }
+    /// Total mass [kg].
+    pub fn total_mass(&self) -> Real {
+        self.bodies.iter().map(|b| b.inertia.mass).sum()
+    }
+    /// Looks up a body by name.
+    pub fn body_id(&self, name: &str) -> Result<BodyId, ModelError> {
+        self.body_names.get(name).map(|&i| BodyId(i)).ok_or_else(|| ModelError::UnknownName { kind: "body", name: name.into() })
+    }
+    /// Looks up a DOF index by its joint's name (fixed joints have none).
+    pub fn dof_index(&self, joint_name: &str) -> Result<usize, ModelError> {
+        let b = self.joint_names.get(joint_name).ok_or_else(|| ModelError::UnknownName { kind: "joint", name: joint_name.into() })?;
+        self.bodies[*b].dof.ok_or_else(|| ModelError::Invalid { what: format!("joint '{joint_name}'"), why: "is fixed and has no DOF".into() })
+    }
+    /// Looks up the body of a joint by the joint's name.
+    pub fn joint_body(&self, joint_name: &str) -> Result<BodyId, ModelError> {
+        self.joint_names.get(joint_name).map(|&i| BodyId(i)).ok_or_else(|| ModelError::UnknownName { kind: "joint", name: joint_name.into() })
+    }
+    /// Looks up a frame by name.
+    pub fn frame_id(&self, name: &str) -> Result<FrameId, ModelError> {
+        self.frame_names.get(name).map(|&i| FrameId(i)).ok_or_else(|| ModelError::UnknownName { kind: "frame", name: name.into() })
+    }
+    /// Lower and upper position limits as vectors.
+    pub fn position_limits(&self) -> (crate::math::DVec, crate::math::DVec) {
+        let n = self.nv();
+        (
+            crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).q_min)),
+            crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).q_max)),
+        )
+    }
+    /// Lower and upper torque limits as vectors.
+    pub fn torque_limits(&self) -> (crate::math::DVec, crate::math::DVec) {
+        let n = self.nv();
+        (
+            crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).tau_min)),
+            crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).tau_max)),
+        )
+    }
+    /// The neutral configuration: zero, clamped into the position limits.
+    pub fn neutral(&self) -> crate::math::DVec {
+        let n = self.nv();
+        crate::math::DVec::from_iterator(n, (0..n).map(|i| {
+            let l = self.dof_limits(i);
+            0.0_f64.clamp(l.q_min, l.q_max)
+        }))
+    }
+    /// A preallocated workspace for the algorithms.
+    pub fn make_data(&self) -> Data {
+        Data::new(self)
+    }
+    /// True if `ancestor` is `body` or one of its ancestors.
+    pub fn is_ancestor(&self, ancestor: BodyId, body: BodyId) -> bool {
+        let mut b = Some(body);
+        while let Some(id) = b {
+            if id == ancestor {
+                return true;
+            }
+            b = self.bodies[id.0].parent;
+        }
+        false
+    }
+}
+
+/// Builds a [`Model`] body by body; `build` validates it.
+#[derive(Clone, Debug, Default)]
+pub struct ModelBuilder {
+    name: String,
+    bodies: Vec<Body>,
+    frames: Vec<Frame>,
+}
+
+impl ModelBuilder {
+    /// A new, empty model.
+    pub fn new(name: impl Into<String>) -> Self {
+        Self { name: name.into(), bodies: Vec::new(), frames: Vec::new() }
+    }
+    /// Adds a body attached to `parent` (or to the base) by `joint`. Returns its id.
+    pub fn add_body(&mut self, name: impl Into<String>, parent: Option<BodyId>, joint: Joint, inertia: Inertia) -> Result<BodyId, ModelError> {
+        let name = name.into();
+        if let Some(p) = parent {
+            if p.0 >= self.bodies.len() {
+                return Err(ModelError::IndexOutOfRange { kind: "parent body", index: p.0, len: self.bodies.len() });
+            }
+        }
+        self.bodies.push(Body { name, parent, joint, inertia, dof: None });
+        Ok(BodyId(self.bodies.len() - 1))
+    }
+    /// Adds an operational frame fixed to `body`.
+    pub fn add_frame(&mut self, name: impl Into<String>, body: BodyId, body_from_frame: SpatialTransform) -> Result<FrameId, ModelError> {
+        if body.0 >= self.bodies.len() {
+            return Err(ModelError::IndexOutOfRange { kind: "body", index: body.0, len: self.bodies.len() });
+        }
+        self.frames.push(Frame { name: name.into(), body, body_from_frame });
+        Ok(FrameId(self.frames.len() - 1))
+    }
+    /// Looks up a body added so far.
+    pub fn body_id(&self, name: &str) -> Option<BodyId> {
+        self.bodies.iter().position(|b| b.name == name).map(BodyId)
+    }
+    /// Validates and freezes the model. Bodies are reordered depth-first (parents first, each
+    /// subtree contiguous); frames follow their bodies.
+    pub fn build(self) -> Result<Model, ModelError> {
+        let n = self.bodies.len();
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+        let mut roots = Vec::new();
+        for (i, b) in self.bodies.iter().enumerate() {
+            match b.parent {
+                Some(p) => children[p.0].push(i),
+                None => roots.push(i),
+            }
+        }
+        // Depth-first order so that every subtree is contiguous.
+        let mut order = Vec::with_capacity(n);
+        let mut stack: Vec<usize> = roots.iter().rev().copied().collect();
+        while let Some(i) = stack.pop() {
+            order.push(i);
+            stack.extend(children[i].iter().rev());
+        }
+        let mut new_index = vec![0usize; n];
+        for (k, &i) in order.iter().enumerate() {
+            new_index[i] = k;
+        }
+        let mut bodies: Vec<Body> = order.iter().map(|&i| self.bodies[i].clone()).collect();
+        for b in &mut bodies {
+            b.parent = b.parent.map(|p| BodyId(new_index[p.0]));
+        }
+        let mut frames = self.frames;
+        for f in &mut frames {
+            f.body = BodyId(new_index[f.body.0]);
+        }
+
+        let mut body_names = HashMap::new();
+        let mut joint_names = HashMap::new();
+        let mut dof_body = Vec::new();
+        for (i, b) in bodies.iter_mut().enumerate() {
+            if body_names.insert(b.name.clone(), i).is_some() {
+                return Err(ModelError::DuplicateName { kind: "body", name: b.name.clone() });
+            }
+            if joint_names.insert(b.joint.name.clone(), i).is_some() {
+                return Err(ModelError::DuplicateName { kind: "joint", name: b.joint.name.clone() });
+            }
+            let jn = &b.joint.name;
+            b.inertia.check().map_err(|why| ModelError::Invalid { what: format!("body '{}' inertia", b.name), why })?;
+            if !b.joint.parent_from_joint.is_finite() {
+                return Err(ModelError::Invalid { what: format!("joint '{jn}' placement"), why: "non-finite".into() });
+            }
+            let r = &b.joint.parent_from_joint.rotation;
+            if (r.transpose() * r - crate::math::Mat3::identity()).abs().max() > 1e-6 || r.determinant() < 0.0 {
+                return Err(ModelError::Invalid { what: format!("joint '{jn}' placement"), why: "rotation is not orthonormal with det +1".into() });
+            }
+            if let JointKind::Revolute { axis } = &mut b.joint.kind {
+                let norm = axis.norm();
+                if !norm.is_finite() || norm < 1e-9 {
+                    return Err(ModelError::Invalid { what: format!("joint '{jn}' axis"), why: format!("must be a non-zero finite vector, got {axis:?}") });
+                }
+                *axis /= norm;
+                let l = &b.joint.limits;
+                if l.q_min.is_nan() || l.q_max.is_nan() || l.q_min > l.q_max {
+                    return Err(ModelError::Invalid { what: format!("joint '{jn}' position limits"), why: format!("need q_min ≤ q_max, got [{}, {}]", l.q_min, l.q_max) });
+                }
+                if l.tau_min.is_nan() || l.tau_max.is_nan() || l.tau_min > l.tau_max {
+                    return Err(ModelError::Invalid { what: format!("joint '{jn}' torque limits"), why: format!("need tau_min ≤ tau_max, got [{}, {}]", l.tau_min, l.tau_max) });
+                }
+                if !(l.velocity > 0.0) {
+                    return Err(ModelError::Invalid { what: format!("joint '{jn}' velocity limit"), why: format!("must be positive, got {}", l.velocity) });
+                }
+                b.dof = Some(dof_body.len());
+                dof_body.push(BodyId(i));
+            }
+        }
+        let mut frame_names = HashMap::new();
+        for (i, f) in frames.iter().enumerate() {
+            if !f.body_from_frame.is_finite() {
+                return Err(ModelError::Invalid { what: format!("frame '{}' placement", f.name), why: "non-finite".into() });
+            }
+            if frame_names.insert(f.name.clone(), i).is_some() {
+                return Err(ModelError::DuplicateName { kind: "frame", name: f.name.clone() });
+            }
+        }
+        let mut children_ids = vec![Vec::new(); n];
+        for (i, b) in bodies.iter().enumerate() {
+            if let Some(p) = b.parent {
+                children_ids[p.0].push(BodyId(i));
+            }
+        }
+        // Subtree DOF ranges: in depth-first order the subtree of body i is the body range
+        // [i, i + size_i), and DOFs are numbered in body order.
+        let mut size = vec![1usize; n];
+        for i in (0..n).rev() {
+            if let Some(p) = bodies[i].parent {
+                size[p.0] += size[i];
+            }
+        }
+        let mut dofs_before = vec![0usize; n + 1];
+        for i in 0..n {
+            dofs_before[i + 1] = dofs_before[i] + usize::from(bodies[i].dof.is_some());
+        }
+        let subtree_dofs = (0..n).map(|i| (dofs_before[i], dofs_before[i + size[i]])).collect();
+        let dof_parent = dof_body
+            .iter()
+            .map(|b| {
+                let mut p = bodies[b.0].parent;
+                while let Some(id) = p {
+                    if let Some(d) = bodies[id.0].dof {
+                        return d;
+                    }
+                    p = bodies[id.0].parent;
+                }
+                usize::MAX
+            })
+            .collect();
+        Ok(Model { name: self.name, bodies, frames, dof_body, children: children_ids, subtree_dofs, dof_parent, body_names, joint_names, frame_names })
+    }
+}

@@ -1,0 +1,21 @@
+//! Spatial (6D) algebra in Featherstone's notation, ordered `[angular; linear]`.
+//!
+//! | type | meaning |
+//! | --- | --- |
+//! | [`Motion`] | spatial velocity or acceleration `[ω; v]` (v: velocity of the frame's origin point) |
+//! | [`Force`] | spatial force (wrench) `[n; f]` (n: moment about the frame's origin) |
+//! | [`SpatialTransform`] | rigid transform `a_from_b` acting on points, motions and forces |
+//! | [`Inertia`] | rigid-body inertia: mass, centre of mass, rotational inertia about the CoM |
+//!
+//! Source: R. Featherstone, *Rigid Body Dynamics Algorithms* (2008), ch. 2.
+
+mod force;
+mod inertia;
+mod motion;
+mod transform;
+
+pub use force::Force;
+pub use inertia::{transform_articulated_to_parent, Inertia};
+pub use motion::Motion;
+pub use transform::SpatialTransform;
+pub(crate) use transform::rotation_about;
