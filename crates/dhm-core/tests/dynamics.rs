@@ -1,0 +1,412 @@
+//! Physics tests of the rigid-body algorithms on random trees and the 7-DOF arm:
+//! identities (ABA∘RNEA, M q̈ + b = RNEA), a mass matrix and Coriolis terms that share no code
+//! with the recursive algorithms (Σ Jᵢᵀ Mᵢ Jᵢ and Christoffel symbols), gravity from the potential
+//! energy, energy conservation, and the moving base.
+
+use dhm_core::algo::{self, ReferenceFrame};
+use dhm_core::math::{DMat, DVec, Mat6, Real, Vec3};
+use dhm_core::model::{BodyId, Joint, JointKind, Model, ModelBuilder};
+use dhm_core::spatial::{Force, Inertia, Motion, SpatialTransform};
+use dhm_core::{samples, BaseMotion};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const G: Vec3 = Vec3::new(0.0, 0.0, -9.81);
+
+fn rand_vec(rng: &mut ChaCha8Rng, n: usize, s: Real) -> DVec {
+    DVec::from_fn(n, |_, _| rng.random_range(-s..s))
+}
+fn rand3(rng: &mut ChaCha8Rng, s: Real) -> Vec3 {
+    Vec3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s))
+}
+fn rand_base(rng: &mut ChaCha8Rng) -> BaseMotion {
+    let rot = nalgebra::Rotation3::new(rand3(rng, 2.0)).into_inner();
+    BaseMotion::from_classical(SpatialTransform::new(rot, rand3(rng, 1.0)), rand3(rng, 1.0), rand3(rng, 2.0), rand3(rng, 3.0), rand3(rng, 5.0), G)
+}
+fn rand_fext(rng: &mut ChaCha8Rng, model: &Model) -> Vec<Force> {
+    (0..model.num_bodies()).map(|_| Force::new(rand3(rng, 2.0), rand3(rng, 20.0))).collect()
+}
+fn models() -> Vec<Model> {
+    let mut v: Vec<Model> = (0..6).map(|s| samples::random_tree(3 + 5 * s as usize, s)).collect();
+    v.push(samples::arm7());
+    v
+}
+
+#[test]
+fn aba_inverts_rnea_with_moving_base_and_external_wrenches() {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    for model in models() {
+        let mut data = model.make_data();
+        let n = model.nv();
+        for _ in 0..5 {
+            let (q, v, a) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 5.0));
+            let base = rand_base(&mut rng);
+            let fext = rand_fext(&mut rng, &model);
+            let tau = algo::rnea(&model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
+            let a2 = algo::aba(&model, &mut data, &base, &q, &v, &tau, Some(&fext)).unwrap().clone();
+            let err = (&a2 - &a).amax();
+            assert!(err < 1e-8 * (1.0 + a.amax()), "{}: |aba(rnea(a)) - a| = {err:e}", model.name);
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_and_nonlinear_effects_reproduce_rnea() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    for model in models() {
+        let mut data = model.make_data();
+        let n = model.nv();
+        let (q, v, a) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 5.0));
+        let base = rand_base(&mut rng);
+        let fext = rand_fext(&mut rng, &model);
+        let tau = algo::rnea(&model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
+        let m = algo::crba(&model, &mut data, &q).unwrap().clone();
+        let b = algo::nonlinear_effects(&model, &mut data, &base, &q, &v, Some(&fext)).unwrap().clone();
+        let err = (&m * &a + &b - &tau).amax();
+        assert!(err < 1e-9 * (1.0 + tau.amax()), "{}: |M a + b - rnea| = {err:e}", model.name);
+        assert!((&m - m.transpose()).amax() < 1e-12, "M symmetric");
+        assert!(m.clone().cholesky().is_some(), "{}: M positive definite", model.name);
+    }
+}
+
+/// The body Jacobian of body i (twist of body i in its own frame, relative to the base),
+/// built from the joint axes and world poses only.
+fn body_jacobian(model: &Model, world_from_body: &[SpatialTransform], i: usize) -> DMat {
+    let mut j = DMat::zeros(6, model.nv());
+    let xi = &world_from_body[i];
+    let mut b = Some(BodyId(i));
+    while let Some(id) = b {
+        let body = model.body(id);
+        if let (Some(d), JointKind::Revolute { axis }) = (body.dof, &body.joint.kind) {
+            let w = world_from_body[id.0].rotation * axis;
+            let lin = w.cross(&(xi.translation - world_from_body[id.0].translation));
+            let (wb, lb) = (xi.rotation.transpose() * w, xi.rotation.transpose() * lin);
+            for r in 0..3 {
+                j[(r, d)] = wb[r];
+                j[(r + 3, d)] = lb[r];
+            }
+        }
+        b = body.parent;
+    }
+    j
+}
+
+fn reference_mass_matrix(model: &Model, data: &mut dhm_core::Data, q: &DVec) -> DMat {
+    algo::forward_kinematics(model, data, &BaseMotion::fixed(G), q).unwrap();
+    let mut m = DMat::zeros(model.nv(), model.nv());
+    for (i, body) in model.bodies().iter().enumerate() {
+        let j = body_jacobian(model, &data.world_from_body, i);
+        let mi: Mat6 = body.inertia.to_matrix();
+        let mi = DMat::from_iterator(6, 6, mi.iter().copied());
+        m += j.transpose() * mi * &j;
+    }
+    m
+}
+
+#[test]
+fn mass_matrix_equals_sum_of_body_jacobian_products() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for model in models() {
+        let mut data = model.make_data();
+        let q = rand_vec(&mut rng, model.nv(), 2.0);
+        let m_ref = reference_mass_matrix(&model, &mut data, &q);
+        let m = algo::crba(&model, &mut data, &q).unwrap().clone();
+        let err = (&m - &m_ref).amax();
+        assert!(err < 1e-10 * (1.0 + m_ref.amax()), "{}: |CRBA - Σ JᵀMJ| = {err:e}", model.name);
+    }
+}
+
+#[test]
+fn coriolis_from_christoffel_symbols_and_gravity_from_potential() {
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    for model in [samples::random_tree(6, 11), samples::arm7()] {
+        let mut data = model.make_data();
+        let n = model.nv();
+        let q = rand_vec(&mut rng, n, 1.5);
+        let qd = rand_vec(&mut rng, n, 2.0);
+        let h = 1e-5;
+        // dM/dq_k by central differences of the reference mass matrix.
+        let dm: Vec<DMat> = (0..n)
+            .map(|k| {
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[k] += h;
+                qm[k] -= h;
+                (reference_mass_matrix(&model, &mut data, &qp) - reference_mass_matrix(&model, &mut data, &qm)) / (2.0 * h)
+            })
+            .collect();
+        let mut cqd = DVec::zeros(n);
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    let gamma = 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]);
+                    cqd[i] += gamma * qd[j] * qd[k];
+                }
+            }
+        }
+        // Gravity torques: g = ∂V/∂q by central differences of the potential energy.
+        let base = BaseMotion::fixed(G);
+        let grav = DVec::from_fn(n, |k, _| {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += h;
+            qm[k] -= h;
+            let vp = algo::potential_energy(&model, &mut data, &base, &qp, &G).unwrap();
+            let vm = algo::potential_energy(&model, &mut data, &base, &qm, &G).unwrap();
+            (vp - vm) / (2.0 * h)
+        });
+        let b = algo::nonlinear_effects(&model, &mut data, &base, &q, &qd, None).unwrap().clone();
+        let err = (&b - (&cqd + &grav)).amax();
+        assert!(err < 1e-5 * (1.0 + b.amax()), "{}: |b - (C q̇ + g)| = {err:e}\nb = {b}\nref = {}", model.name, &cqd + &grav);
+    }
+}
+
+/// ω from a central difference of rotations: the axial vector of `(R₊ − R₋) R₀ᵀ / 2h`.
+fn angular_rate(rp: &dhm_core::math::Mat3, rm: &dhm_core::math::Mat3, r0: &dhm_core::math::Mat3, h: Real) -> Vec3 {
+    let w = (rp - rm) * r0.transpose() / (2.0 * h);
+    Vec3::new(w[(2, 1)] - w[(1, 2)], w[(0, 2)] - w[(2, 0)], w[(1, 0)] - w[(0, 1)]) * 0.5
+}
+
+#[test]
+fn frame_jacobians_match_finite_differences_in_all_reference_frames() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for model in models() {
+        let mut data = model.make_data();
+        let base = rand_base(&mut rng);
+        let n = model.nv();
+        let q = rand_vec(&mut rng, n, 2.0);
+        let h = 1e-6;
+        for (fi, _) in model.frames().iter().enumerate().step_by(2) {
+            let fid = dhm_core::FrameId(fi);
+            let pose = |data: &mut dhm_core::Data, q: &DVec| {
+                algo::forward_kinematics(&model, data, &base, q).unwrap();
+                algo::update_frame_placements(&model, data);
+                data.world_from_frame[fi]
+            };
+            let x0 = pose(&mut data, &q);
+            algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
+            let j_lwa = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::LocalWorldAligned).clone();
+            let j_world = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::World).clone();
+            let j_local = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::Local).clone();
+            for k in 0..n {
+                let mut qp = q.clone();
+                let mut qm = q.clone();
+                qp[k] += h;
+                qm[k] -= h;
+                let (xp, xm) = (pose(&mut data, &qp), pose(&mut data, &qm));
+                let w = angular_rate(&xp.rotation, &xm.rotation, &x0.rotation, h);
+                let pd = (xp.translation - xm.translation) / (2.0 * h);
+                let world_lin = pd - w.cross(&x0.translation);
+                let (wl, pl) = (x0.rotation.transpose() * w, x0.rotation.transpose() * pd);
+                for r in 0..3 {
+                    for (name, j, refs) in [("LWA", &j_lwa, (w, pd)), ("World", &j_world, (w, world_lin)), ("Local", &j_local, (wl, pl))] {
+                        let (ea, el) = ((j[(r, k)] - refs.0[r]).abs(), (j[(r + 3, k)] - refs.1[r]).abs());
+                        assert!(ea < 1e-6 && el < 1e-6, "{} frame {fi} {name}: J[({r}|{}, {k})] off by {ea:e}/{el:e}", model.name, r + 3);
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn jacobian_times_velocity_is_the_frame_twist() {
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let model = samples::arm7();
+    let mut data = model.make_data();
+    let (q, v) = (rand_vec(&mut rng, 7, 1.0), rand_vec(&mut rng, 7, 1.0));
+    let base = BaseMotion::fixed(G);
+    algo::forward_kinematics_vel(&model, &mut data, &base, &q, &v).unwrap();
+    let fid = model.frame_id("r_grip").unwrap();
+    let twist = algo::frame_velocity(&model, &data, fid).to_vec6();
+    let jv = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::Local) * &v;
+    assert!((jv - twist).amax() < 1e-12);
+}
+
+fn rk4_unactuated(model: &Model, data: &mut dhm_core::Data, base: &BaseMotion, q: &mut DVec, v: &mut DVec, dt: Real) {
+    let zero = DVec::zeros(model.nv());
+    let mut f = |q: &DVec, v: &DVec| algo::aba(model, data, base, q, v, &zero, None).unwrap().clone();
+    let a1 = f(q, v);
+    let (q2, v2) = (&*q + &*v * (dt / 2.0), &*v + &a1 * (dt / 2.0));
+    let a2 = f(&q2, &v2);
+    let (q3, v3) = (&*q + &v2 * (dt / 2.0), &*v + &a2 * (dt / 2.0));
+    let a3 = f(&q3, &v3);
+    let (q4, v4) = (&*q + &v3 * dt, &*v + &a3 * dt);
+    let a4 = f(&q4, &v4);
+    *q += (&*v + &v2 * 2.0 + &v3 * 2.0 + &v4) * (dt / 6.0);
+    *v += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (dt / 6.0);
+}
+
+#[test]
+fn unactuated_chain_conserves_energy_and_kinetic_energy_is_quadratic_form() {
+    // Bounds: relative drift of total energy over 5 s at dt = 0.5 ms (RK4). The random tree has
+    // light, stiffly coupled bodies and so faster dynamics than the arm.
+    for (model, rel_bound) in [(samples::arm7(), 1e-6), (samples::random_tree(12, 3), 2e-4)] {
+        let mut data = model.make_data();
+        let base = BaseMotion::fixed(G);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut q = rand_vec(&mut rng, model.nv(), 1.0);
+        let mut v = rand_vec(&mut rng, model.nv(), 1.0);
+        let energy = |data: &mut dhm_core::Data, q: &DVec, v: &DVec| {
+            algo::kinetic_energy(&model, data, &base, q, v).unwrap() + algo::potential_energy(&model, data, &base, q, &G).unwrap()
+        };
+        // ½ vᵀ M v = Σ ½ vᵢᵀ Iᵢ vᵢ
+        let ke = algo::kinetic_energy(&model, &mut data, &base, &q, &v).unwrap();
+        let m = algo::crba(&model, &mut data, &q).unwrap().clone();
+        assert!((ke - 0.5 * v.dot(&(&m * &v))).abs() < 1e-10 * (1.0 + ke));
+        let e0 = energy(&mut data, &q, &v);
+        let dt = 5e-4;
+        let mut max_drift: Real = 0.0;
+        for _ in 0..(5.0 / dt) as usize {
+            rk4_unactuated(&model, &mut data, &base, &mut q, &mut v, dt);
+            max_drift = max_drift.max((energy(&mut data, &q, &v) - e0).abs());
+        }
+        let ke_scale = e0.abs().max(1.0);
+        assert!(max_drift < rel_bound * ke_scale, "{}: energy drift {max_drift:e} J of {e0} J over 5 s", model.name);
+    }
+}
+
+#[test]
+fn upward_accelerating_base_is_stronger_gravity() {
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for model in models() {
+        let mut data = model.make_data();
+        let n = model.nv();
+        let (q, v, a) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0));
+        let up = 3.7;
+        let lifted = BaseMotion::from_classical(SpatialTransform::identity(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::new(0.0, 0.0, up), G);
+        let heavier = BaseMotion::fixed(Vec3::new(0.0, 0.0, G.z - up));
+        let t1 = algo::rnea(&model, &mut data, &lifted, &q, &v, &a, None).unwrap().clone();
+        let t2 = algo::rnea(&model, &mut data, &heavier, &q, &v, &a, None).unwrap().clone();
+        assert!((&t1 - &t2).amax() < 1e-10 * (1.0 + t1.amax()));
+        // …and differs from the fixed base in plain gravity (the test can fail).
+        let t3 = algo::rnea(&model, &mut data, &BaseMotion::fixed(G), &q, &v, &a, None).unwrap().clone();
+        assert!((&t1 - &t3).amax() > 1e-3);
+    }
+}
+
+/// The same tree with its base driven by an explicit revolute "carrier" joint about `axis`.
+fn with_carrier(model: &Model, axis: Vec3) -> Model {
+    let mut b = ModelBuilder::new("carried");
+    let carrier = b.add_body("carrier", None, Joint::revolute("carrier_joint", SpatialTransform::identity(), axis), Inertia::zero()).unwrap();
+    for body in model.bodies() {
+        let parent = Some(body.parent.map_or(carrier, |p| BodyId(p.0 + 1)));
+        b.add_body(body.name.clone(), parent, body.joint.clone(), body.inertia).unwrap();
+    }
+    b.build().unwrap()
+}
+
+#[test]
+fn rotating_base_matches_an_explicit_driven_joint() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let axis = Vec3::new(0.2, -0.4, 1.0).normalize();
+    for model in models() {
+        let big = with_carrier(&model, axis);
+        let (mut d_small, mut d_big) = (model.make_data(), big.make_data());
+        let n = model.nv();
+        let (q, v, a) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0));
+        let (q0, w0, al0) = (0.7, 1.3, -2.1);
+        let (mut qb, mut vb, mut ab) = (DVec::zeros(n + 1), DVec::zeros(n + 1), DVec::zeros(n + 1));
+        qb[0] = q0;
+        vb[0] = w0;
+        ab[0] = al0;
+        qb.rows_mut(1, n).copy_from(&q);
+        vb.rows_mut(1, n).copy_from(&v);
+        ab.rows_mut(1, n).copy_from(&a);
+        let tb = algo::rnea(&big, &mut d_big, &BaseMotion::fixed(G), &qb, &vb, &ab, None).unwrap().clone();
+        let pose = SpatialTransform::from_axis_angle(&axis, q0);
+        let base = BaseMotion::from_classical(pose, axis * w0, Vec3::zeros(), axis * al0, Vec3::zeros(), G);
+        let ts = algo::rnea(&model, &mut d_small, &base, &q, &v, &a, None).unwrap().clone();
+        let err = (tb.rows(1, n) - &ts).amax();
+        assert!(err < 1e-10 * (1.0 + ts.amax()), "{}: {err:e}", model.name);
+        // ABA agrees as well: the small model's q̈ under ts equals the prescribed a.
+        let qdd = algo::aba(&model, &mut d_small, &base, &q, &v, &ts, None).unwrap().clone();
+        assert!((qdd - &a).amax() < 1e-8 * (1.0 + a.amax()));
+    }
+}
+
+#[test]
+fn subtree_with_moving_base_reproduces_the_full_model_torques() {
+    let mut rng = ChaCha8Rng::seed_from_u64(10);
+    let model = samples::random_tree(20, 4);
+    // A body with a sizeable subtree and a parent.
+    let root = (1..model.num_bodies()).map(BodyId).filter(|&b| model.body(b).parent.is_some()).max_by_key(|&b| model.subtree_dofs(b).len()).unwrap();
+    let sub = model.subtree(root).unwrap();
+    assert_eq!(sub.model.nv(), model.subtree_dofs(root).len());
+    let mut data = model.make_data();
+    let n = model.nv();
+    let (q, v, a) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0));
+    let base = rand_base(&mut rng);
+    let fext = rand_fext(&mut rng, &model);
+    let tau = algo::rnea(&model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
+    algo::forward_kinematics_acc(&model, &mut data, &base, &q, &v, &a).unwrap();
+    let sub_base = sub.base_motion(&base, &data);
+    let m = sub.model.nv();
+    let (mut qs, mut vs, mut as_) = (DVec::zeros(m), DVec::zeros(m), DVec::zeros(m));
+    sub.gather(&q, &mut qs);
+    sub.gather(&v, &mut vs);
+    sub.gather(&a, &mut as_);
+    let fs: Vec<Force> = sub.body_map.iter().map(|b| fext[b.0]).collect();
+    let mut sd = sub.model.make_data();
+    let ts = algo::rnea(&sub.model, &mut sd, &sub_base, &qs, &vs, &as_, Some(&fs)).unwrap().clone();
+    let mut tf = DVec::zeros(m);
+    sub.gather(&tau, &mut tf);
+    assert!((&ts - &tf).amax() < 1e-10 * (1.0 + tf.amax()), "{ts} vs {tf}");
+}
+
+#[test]
+fn center_of_mass_moves_with_the_base_and_total_mass_adds_up() {
+    let model = samples::random_tree(10, 5);
+    let mut data = model.make_data();
+    let q = model.neutral();
+    let (c0, m) = algo::center_of_mass(&model, &mut data, &BaseMotion::fixed(G), &q).unwrap();
+    assert!((m - model.total_mass()).abs() < 1e-12);
+    let shift = Vec3::new(1.0, -2.0, 0.5);
+    let moved = BaseMotion::fixed_at(SpatialTransform::from_translation(shift), G);
+    let (c1, _) = algo::center_of_mass(&model, &mut data, &moved, &q).unwrap();
+    assert!((c1 - c0 - shift).amax() < 1e-12);
+}
+
+#[test]
+fn wrong_sizes_are_typed_errors_naming_the_argument() {
+    let model = samples::arm7();
+    let mut data = model.make_data();
+    let base = BaseMotion::fixed(G);
+    let (q, v) = (DVec::zeros(7), DVec::zeros(7));
+    let e = algo::rnea(&model, &mut data, &base, &DVec::zeros(6), &v, &v, None).unwrap_err();
+    assert_eq!(e.to_string(), "q: expected length 7, got 6");
+    let e = algo::aba(&model, &mut data, &base, &q, &v, &DVec::zeros(8), None).unwrap_err();
+    assert!(e.to_string().starts_with("tau: expected length 7, got 8"));
+    let e = algo::rnea(&model, &mut data, &base, &q, &v, &v, Some(&[Force::zero(); 2])).unwrap_err();
+    assert!(e.to_string().contains("fext"), "{e}");
+    let e = algo::crba(&model, &mut data, &DVec::zeros(3)).unwrap_err();
+    assert_eq!(e.what, "q");
+}
+
+#[test]
+fn invalid_models_are_rejected_with_what_and_where() {
+    let mut b = ModelBuilder::new("bad");
+    let p = b.add_body("a", None, Joint::revolute("j1", SpatialTransform::identity(), Vec3::z()).with_position_limits(1.0, -1.0), Inertia::zero()).unwrap();
+    b.add_body("b", Some(p), Joint::fixed("j2", SpatialTransform::identity()), Inertia::zero()).unwrap();
+    let e = b.build().unwrap_err().to_string();
+    assert!(e.contains("j1") && e.contains("position limits"), "{e}");
+
+    let mut b = ModelBuilder::new("bad");
+    b.add_body("a", None, Joint::revolute("j1", SpatialTransform::identity(), Vec3::zeros()), Inertia::zero()).unwrap();
+    assert!(b.build().unwrap_err().to_string().contains("axis"));
+
+    let mut b = ModelBuilder::new("bad");
+    b.add_body("a", None, Joint::fixed("j", SpatialTransform::identity()), Inertia::zero()).unwrap();
+    b.add_body("a", None, Joint::fixed("k", SpatialTransform::identity()), Inertia::zero()).unwrap();
+    assert_eq!(b.build().unwrap_err().to_string(), "duplicate body name 'a'");
+
+    let mut b = ModelBuilder::new("bad");
+    assert!(b.add_body("a", Some(BodyId(3)), Joint::fixed("j", SpatialTransform::identity()), Inertia::zero()).is_err());
+    b.add_body("a", None, Joint::revolute("j", SpatialTransform::from_translation(Vec3::new(f64::NAN, 0.0, 0.0)), Vec3::z()), Inertia::zero()).unwrap();
+    assert!(b.build().unwrap_err().to_string().contains("non-finite"));
+
+    let model = samples::arm7();
+    assert_eq!(model.frame_id("nose").unwrap_err().to_string(), "unknown frame 'nose'");
+    assert_eq!(model.dof_index("r_knee").unwrap_err().to_string(), "unknown joint 'r_knee'");
+    let _ = Motion::zero();
+}
