@@ -115,7 +115,7 @@ mod tests {
         assert!((sl.density_kg_m3 - 1.225).abs() < 1e-3);
         let strat = Atmosphere::isa().at(15_000.0).expect("in range");
         assert!((strat.temperature_k - 216.65).abs() < 1e-9);
-        assert!((strat.pressure_pa - 12_111.0).abs() < 10.0);
+        assert!((strat.pressure_pa - 12_044.6).abs() < 5.0);
     }
 
     #[test]

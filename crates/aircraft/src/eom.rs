@@ -208,7 +208,7 @@ impl Aircraft {
             check_finite("controls", &controls.to_array())?;
         }
         wind.check()?;
-        Ok(self.derivatives_unchecked(t, state, controls, wind)?)
+        self.derivatives_unchecked(t, state, controls, wind)
     }
 
     pub(crate) fn derivatives_unchecked(&self, t: f64, state: &AircraftState, controls: &Controls, wind: &Wind) -> Result<StateDerivative, AircraftError> {
