@@ -9,6 +9,7 @@
 #![warn(missing_docs)]
 
 pub mod algo;
+pub mod anthropometry;
 pub mod error;
 pub mod math;
 pub mod model;
@@ -17,3 +18,4 @@ pub mod spatial;
 
 pub use error::{DimError, ModelError, NonFiniteError};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};
+pub use anthropometry::{BodyData, HumanModel, Limb, LimbChain, Sex, Subject};
