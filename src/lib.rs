@@ -4,3 +4,9 @@
 //! aircraft lands here with its issue.
 
 pub use dhm_core as core;
+
+pub mod cockpit;
+pub mod frames;
+pub mod pilot;
+pub mod record;
+pub mod scenario;

@@ -1,0 +1,331 @@
+//! The centre stick: two rotational DOF with inertia, the cable pulls of the paper's
+//! eqs. (14a–d), travel limits as stiff end stops, and its kinematics.
+//!
+//! # Coordinates and signs
+//! `φ*_ail` (lateral) and `φ*_ele` (fore-aft) are the stick angles, in radians, measured from
+//! the trimmed stick position. The shaft frame is `R_mount_from_shaft = Rx(φ*_ail) · Ry(φ*_ele)`
+//! in the stick-mount frame (at the pivot, parallel to the seat frame: x forward, y left,
+//! z up, shaft along +z at neutral): the lateral axis is fixed to the airframe (a fore-aft
+//! torque tube) and the fore-aft axis rides on it. Hence, per 14 CFR 23.779 and the `aircraft`
+//! crate's signs:
+//! * `φ*_ail > 0`: stick top to the right (a positive turn about x moves +z towards −y),
+//!   positive aileron `δa` = right wing down;
+//! * `φ*_ele > 0`: stick top forward, positive elevator `δe` = trailing edge down = nose down;
+//!   stick aft (`φ*_ele < 0`) = nose up.
+//!
+//! # Cable pulls, eqs. (14a–d)
+//! `φ* = n_G · φ` (14a, b) with `φ` the surface angle relative to trim, so the surface angle is
+//! `δ = δ_trim + φ*/n_G`; the hinge moment `τ` of the surface reaches the stick as
+//! `τ* = τ / n_G` (14c, d: `τ = τ* n_G`), which keeps the power `τ φ̇ = τ* φ̇*`. The aircraft is
+//! trimmed with a trim tab that zeroes the hinge moment at the trimmed deflection, so the stick
+//! sees `(H − H_trim)/n_G` ([`StickTrim`]); friction and cable stretch are neglected (paper).
+//!
+//! # Dynamics
+//! Per axis `I φ̈* = τ_grip + τ_hinge + τ_mass − c φ̇* + τ_stop`, with
+//! * `τ_grip = a · ((p_grip − p_pivot) × f + m)`, the grip wrench (force `f` at the grip point,
+//!   torque `m`) projected on the axis `a` (`a_ail = x`, `a_ele = Rx(φ*_ail) y`);
+//! * `τ_mass = a · (r_cg × (−m_stick f_sp))`, the specific force `f_sp` of the aircraft at the
+//!   pivot acting on the stick's mass (an inverted pendulum at 1 g); the aircraft's angular
+//!   acceleration and the gyroscopic coupling of the two axes are neglected (rates are small);
+//! * `c` a viscous damping standing in for cable friction; `I` the stick's inertia plus the
+//!   surfaces' reflected through the gearing (`I_surface / n_G²`), constant and diagonal;
+//! * `τ_stop = −k (φ* − φ*_lim) − c_stop φ̇*` beyond a travel limit (a stiff spring-damper end
+//!   stop, not a hard constraint, so a fixed-step integrator needs no event handling). The
+//!   limits are the airframe's surface limits through the gearing:
+//!   `φ*_lim = n_G (δ_lim − δ_trim)`.
+
+use super::grip::FrameMotion;
+use super::CockpitError;
+use aircraft::{ControlLimits, Controls, HingeMoments};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+/// Geometry and dynamic parameters of the stick (from the cockpit file's `[stick]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StickParams {
+    /// Pivot position in the seat frame (m).
+    pub pivot_in_seat: Vector3<f64>,
+    /// Pivot-to-grip-point length along the shaft (m). Default 0.55.
+    pub length_m: f64,
+    /// Orientation of the grip frame relative to the shaft frame (`shaft_from_grip`).
+    pub shaft_from_grip_rotation: UnitQuaternion<f64>,
+    /// Cable gearing `n_G` (stick angle / surface angle, eqs. (14)). Default 1.0; > 0.
+    pub cable_gearing: f64,
+    /// Inertia about the pivot axes `[aileron, elevator]` (kg m²), surfaces included.
+    /// Default [0.45, 0.65].
+    pub inertia_kg_m2: [f64; 2],
+    /// Viscous damping `[aileron, elevator]` (N m s/rad). Default [0.5, 0.5].
+    pub damping_nms_per_rad: [f64; 2],
+    /// Stick mass (kg). Default 1.0.
+    pub mass_kg: f64,
+    /// Distance of the stick's mass centre above the pivot along the shaft (m). Default 0.30.
+    pub cg_from_pivot_m: f64,
+    /// End-stop stiffness (N m/rad). Default 5000.
+    pub end_stop_stiffness_nm_per_rad: f64,
+    /// End-stop damping, active beyond a limit (N m s/rad). Default 40.
+    pub end_stop_damping_nms_per_rad: f64,
+}
+
+impl StickParams {
+    /// Checks the ranges (finite; length, gearing, inertias > 0; the rest ≥ 0).
+    pub fn validate(&self) -> Result<(), CockpitError> {
+        let bad = |key: &str, why: String| Err(CockpitError::Invalid { key: format!("stick.{key}"), why });
+        if !self.pivot_in_seat.iter().all(|x| x.is_finite()) {
+            return bad("pivot_in_seat_m", format!("must be finite, got {:?}", self.pivot_in_seat));
+        }
+        let pos = [
+            ("length_m", self.length_m),
+            ("cable_gearing", self.cable_gearing),
+            ("inertia_aileron_kg_m2", self.inertia_kg_m2[0]),
+            ("inertia_elevator_kg_m2", self.inertia_kg_m2[1]),
+        ];
+        for (k, v) in pos {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(k, format!("must be finite and > 0, got {v}"));
+            }
+        }
+        let nonneg = [
+            ("damping_aileron_nms_per_rad", self.damping_nms_per_rad[0]),
+            ("damping_elevator_nms_per_rad", self.damping_nms_per_rad[1]),
+            ("mass_kg", self.mass_kg),
+            ("cg_from_pivot_m", self.cg_from_pivot_m),
+            ("end_stop_stiffness_nm_per_rad", self.end_stop_stiffness_nm_per_rad),
+            ("end_stop_damping_nms_per_rad", self.end_stop_damping_nms_per_rad),
+        ];
+        for (k, v) in nonneg {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(k, format!("must be finite and >= 0, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The trimmed surface deflections and their hinge moments, the stick's zero.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StickTrim {
+    /// Aileron angle at zero stick (rad, aircraft sign).
+    pub aileron_rad: f64,
+    /// Elevator angle at zero stick (rad, aircraft sign).
+    pub elevator_rad: f64,
+    /// Hinge moments at the trimmed state, cancelled by the trim tab (N m).
+    pub hinge: HingeMoments,
+}
+
+/// Travel limits in stick angles (rad): `n_G (δ_lim − δ_trim)`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StickLimits {
+    /// `[min, max]` of `φ*_ail`.
+    pub aileron_rad: [f64; 2],
+    /// `[min, max]` of `φ*_ele`.
+    pub elevator_rad: [f64; 2],
+}
+
+/// The integrated state of the stick.
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
+pub struct StickState {
+    /// `φ*_ail`, lateral stick angle from trim (rad, + = right).
+    pub aileron_rad: f64,
+    /// `φ*_ele`, fore-aft stick angle from trim (rad, + = forward).
+    pub elevator_rad: f64,
+    /// `φ̇*_ail` (rad/s).
+    pub aileron_rate_rad_s: f64,
+    /// `φ̇*_ele` (rad/s).
+    pub elevator_rate_rad_s: f64,
+}
+
+impl StickState {
+    /// `[φ*_ail, φ*_ele, φ̇*_ail, φ̇*_ele]`.
+    pub fn to_array(&self) -> [f64; 4] {
+        [self.aileron_rad, self.elevator_rad, self.aileron_rate_rad_s, self.elevator_rate_rad_s]
+    }
+    /// From `[φ*_ail, φ*_ele, φ̇*_ail, φ̇*_ele]`.
+    pub fn from_array(x: [f64; 4]) -> Self {
+        Self { aileron_rad: x[0], elevator_rad: x[1], aileron_rate_rad_s: x[2], elevator_rate_rad_s: x[3] }
+    }
+    /// `self + h · rates` (one explicit stage of an integrator).
+    pub fn advanced(&self, h: f64, d: &StickRates) -> Self {
+        Self {
+            aileron_rad: self.aileron_rad + h * d.aileron_rad_s,
+            elevator_rad: self.elevator_rad + h * d.elevator_rad_s,
+            aileron_rate_rad_s: self.aileron_rate_rad_s + h * d.aileron_rad_s2,
+            elevator_rate_rad_s: self.elevator_rate_rad_s + h * d.elevator_rad_s2,
+        }
+    }
+}
+
+/// The time derivative of a [`StickState`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StickRates {
+    /// `φ̇*_ail` (rad/s).
+    pub aileron_rad_s: f64,
+    /// `φ̇*_ele` (rad/s).
+    pub elevator_rad_s: f64,
+    /// `φ̈*_ail` (rad/s²).
+    pub aileron_rad_s2: f64,
+    /// `φ̈*_ele` (rad/s²).
+    pub elevator_rad_s2: f64,
+}
+
+/// What drives the stick during a step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StickInputs {
+    /// Force of the hand on the stick at the grip point, seat axes (N) (the grip's
+    /// `force_on_stick`).
+    pub grip_force_in_seat: Vector3<f64>,
+    /// Torque of the hand on the stick about the grip point, seat axes (N m).
+    pub grip_torque_in_seat: Vector3<f64>,
+    /// The surfaces' hinge moments from the aircraft (N m, aircraft signs).
+    pub hinge: HingeMoments,
+    /// The aircraft's specific force at the pivot, seat axes (m/s²); (0, 0, g) in level flight.
+    pub specific_force_in_seat: Vector3<f64>,
+}
+
+/// The stick with its cable pulls and limits.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stick {
+    /// Geometry and dynamics.
+    pub params: StickParams,
+    /// The trimmed deflections (the stick's zero).
+    pub trim: StickTrim,
+    /// Travel limits (stick angles).
+    pub limits: StickLimits,
+}
+
+impl Stick {
+    /// A stick with the airframe's surface limits turned into stick travel through the gearing.
+    pub fn new(params: StickParams, surface_limits: &ControlLimits, trim: StickTrim) -> Result<Stick, CockpitError> {
+        params.validate()?;
+        let n = params.cable_gearing;
+        let a = surface_limits.aileron;
+        let e = surface_limits.elevator;
+        if !(a.min <= trim.aileron_rad && trim.aileron_rad <= a.max) {
+            return Err(CockpitError::Invalid { key: "trim.aileron".into(), why: format!("{} rad is outside the aileron limits [{}, {}]", trim.aileron_rad, a.min, a.max) });
+        }
+        if !(e.min <= trim.elevator_rad && trim.elevator_rad <= e.max) {
+            return Err(CockpitError::Invalid { key: "trim.elevator".into(), why: format!("{} rad is outside the elevator limits [{}, {}]", trim.elevator_rad, e.min, e.max) });
+        }
+        let limits = StickLimits {
+            aileron_rad: [n * (a.min - trim.aileron_rad), n * (a.max - trim.aileron_rad)],
+            elevator_rad: [n * (e.min - trim.elevator_rad), n * (e.max - trim.elevator_rad)],
+        };
+        Ok(Stick { params, trim, limits })
+    }
+
+    /// Surface angles `(δa, δe)` (rad) for a stick state: `δ = δ_trim + φ*/n_G` (eqs. 14a, b).
+    pub fn surface_angles(&self, s: &StickState) -> (f64, f64) {
+        let n = self.params.cable_gearing;
+        (self.trim.aileron_rad + s.aileron_rad / n, self.trim.elevator_rad + s.elevator_rad / n)
+    }
+
+    /// Stick angles `(φ*_ail, φ*_ele)` that give the surface angles `(δa, δe)`.
+    pub fn stick_angles_for(&self, aileron_rad: f64, elevator_rad: f64) -> (f64, f64) {
+        let n = self.params.cable_gearing;
+        (n * (aileron_rad - self.trim.aileron_rad), n * (elevator_rad - self.trim.elevator_rad))
+    }
+
+    /// The aircraft's controls with aileron and elevator from the stick; rudder and thrust
+    /// from `base` (the trim).
+    pub fn controls(&self, s: &StickState, base: &Controls) -> Controls {
+        let (aileron, elevator) = self.surface_angles(s);
+        Controls { aileron, elevator, ..*base }
+    }
+
+    /// Torques on the stick `[aileron, elevator]` from the hinge moments, `(H − H_trim)/n_G`
+    /// (eqs. 14c, d).
+    pub fn hinge_torques(&self, hinge: &HingeMoments) -> [f64; 2] {
+        let n = self.params.cable_gearing;
+        [(hinge.aileron - self.trim.hinge.aileron) / n, (hinge.elevator - self.trim.hinge.elevator) / n]
+    }
+
+    /// `R_mount_from_shaft = Rx(φ*_ail) Ry(φ*_ele)`.
+    pub fn shaft_rotation(aileron_rad: f64, elevator_rad: f64) -> UnitQuaternion<f64> {
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), aileron_rad) * UnitQuaternion::from_axis_angle(&Vector3::y_axis(), elevator_rad)
+    }
+
+    /// The two joint axes in seat axes: `[x, Rx(φ*_ail) y]`.
+    pub fn axes_in_seat(aileron_rad: f64) -> [Vector3<f64>; 2] {
+        let (s, c) = aileron_rad.sin_cos();
+        [Vector3::x(), Vector3::new(0.0, c, s)]
+    }
+
+    /// `seat_from_shaft`: the shaft frame (origin at the pivot) in the seat frame.
+    pub fn seat_from_shaft(&self, aileron_rad: f64, elevator_rad: f64) -> Isometry3<f64> {
+        Isometry3::from_parts(Translation3::from(self.params.pivot_in_seat), Self::shaft_rotation(aileron_rad, elevator_rad))
+    }
+
+    /// `seat_from_grip`: the grip frame (the pose the hand's `r_grip` frame is held to) in the
+    /// seat frame, for stick angles (the forward kinematics of the stick).
+    pub fn seat_from_grip(&self, aileron_rad: f64, elevator_rad: f64) -> Isometry3<f64> {
+        let shaft_from_grip = Isometry3::from_parts(Translation3::new(0.0, 0.0, self.params.length_m), self.params.shaft_from_grip_rotation);
+        self.seat_from_shaft(aileron_rad, elevator_rad) * shaft_from_grip
+    }
+
+    /// The grip frame's pose and velocity in the seat frame (which moves with the aircraft).
+    pub fn grip_motion_in_seat(&self, s: &StickState) -> FrameMotion {
+        let pose = self.seat_from_grip(s.aileron_rad, s.elevator_rad);
+        let [a_ail, a_ele] = Self::axes_in_seat(s.aileron_rad);
+        let omega = a_ail * s.aileron_rate_rad_s + a_ele * s.elevator_rate_rad_s;
+        let r = pose.translation.vector - self.params.pivot_in_seat;
+        FrameMotion { pose, linear_velocity: omega.cross(&r), angular_velocity: omega }
+    }
+
+    /// Generalised torques `[aileron, elevator]` (N m) of a force `f` at the grip point and a
+    /// torque `m`, both in seat axes: `a · ((p_grip − p_pivot) × f + m)`.
+    pub fn grip_torques(&self, s: &StickState, force_in_seat: &Vector3<f64>, torque_in_seat: &Vector3<f64>) -> [f64; 2] {
+        let r = Self::shaft_rotation(s.aileron_rad, s.elevator_rad) * Vector3::new(0.0, 0.0, self.params.length_m);
+        let m = r.cross(force_in_seat) + torque_in_seat;
+        let [a_ail, a_ele] = Self::axes_in_seat(s.aileron_rad);
+        [a_ail.dot(&m), a_ele.dot(&m)]
+    }
+
+    /// The time derivative of the stick state (module doc).
+    pub fn rates(&self, s: &StickState, u: &StickInputs) -> StickRates {
+        let p = &self.params;
+        let grip = self.grip_torques(s, &u.grip_force_in_seat, &u.grip_torque_in_seat);
+        let hinge = self.hinge_torques(&u.hinge);
+        let r_cg = Self::shaft_rotation(s.aileron_rad, s.elevator_rad) * Vector3::new(0.0, 0.0, p.cg_from_pivot_m);
+        let m_mass = r_cg.cross(&(-p.mass_kg * u.specific_force_in_seat));
+        let [a_ail, a_ele] = Self::axes_in_seat(s.aileron_rad);
+        let mass = [a_ail.dot(&m_mass), a_ele.dot(&m_mass)];
+        let angles = [s.aileron_rad, s.elevator_rad];
+        let rates = [s.aileron_rate_rad_s, s.elevator_rate_rad_s];
+        let lims = [self.limits.aileron_rad, self.limits.elevator_rad];
+        let mut acc = [0.0; 2];
+        for i in 0..2 {
+            let stop = self.end_stop_torque(angles[i], rates[i], lims[i]);
+            let tau = grip[i] + hinge[i] + mass[i] - p.damping_nms_per_rad[i] * rates[i] + stop;
+            acc[i] = tau / p.inertia_kg_m2[i];
+        }
+        StickRates { aileron_rad_s: rates[0], elevator_rad_s: rates[1], aileron_rad_s2: acc[0], elevator_rad_s2: acc[1] }
+    }
+
+    /// The end-stop torque for one axis (zero inside the travel).
+    pub fn end_stop_torque(&self, angle: f64, rate: f64, lim: [f64; 2]) -> f64 {
+        let k = self.params.end_stop_stiffness_nm_per_rad;
+        let c = self.params.end_stop_damping_nms_per_rad;
+        if angle > lim[1] {
+            -k * (angle - lim[1]) - c * rate
+        } else if angle < lim[0] {
+            -k * (angle - lim[0]) - c * rate
+        } else {
+            0.0
+        }
+    }
+
+    /// One classical RK4 step of the stick alone with the inputs held over the step (for a
+    /// stick driven by given forces; the coupled loop integrates [`Stick::rates`] with the
+    /// rest of the state).
+    pub fn step_rk4(&self, dt: f64, s: &StickState, u: &StickInputs) -> StickState {
+        let k1 = self.rates(s, u);
+        let k2 = self.rates(&s.advanced(0.5 * dt, &k1), u);
+        let k3 = self.rates(&s.advanced(0.5 * dt, &k2), u);
+        let k4 = self.rates(&s.advanced(dt, &k3), u);
+        let combined = StickRates {
+            aileron_rad_s: (k1.aileron_rad_s + 2.0 * k2.aileron_rad_s + 2.0 * k3.aileron_rad_s + k4.aileron_rad_s) / 6.0,
+            elevator_rad_s: (k1.elevator_rad_s + 2.0 * k2.elevator_rad_s + 2.0 * k3.elevator_rad_s + k4.elevator_rad_s) / 6.0,
+            aileron_rad_s2: (k1.aileron_rad_s2 + 2.0 * k2.aileron_rad_s2 + 2.0 * k3.aileron_rad_s2 + k4.aileron_rad_s2) / 6.0,
+            elevator_rad_s2: (k1.elevator_rad_s2 + 2.0 * k2.elevator_rad_s2 + 2.0 * k3.elevator_rad_s2 + k4.elevator_rad_s2) / 6.0,
+        };
+        s.advanced(dt, &combined)
+    }
+}
