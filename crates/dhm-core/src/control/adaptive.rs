@@ -1,0 +1,82 @@
+//! The PD and adaptive PD laws of one 7-DOF limb (paper eqs. 6–11) and the torque limits.
+//!
+//! | symbol | meaning |
+//! | --- | --- |
+//! | ε = q_ref − q, ε̇ = q̇_ref − q̇ | joint tracking errors (eq. 6b) |
+//! | τ_PD = K ε + D ε̇ | diagonal PD (eq. 6a) |
+//! | ε_track = ε + κ ε̇ | tracking error (eq. 7a) |
+//! | τ_aPD = K_a ε + D_a ε̇ | adaptive PD, full 7×7 K_a, D_a (eq. 8) |
+//! | K̇_a = Q_P (ε_track εᵀ − γ K_a), Ḋ_a = Q_D (ε_track ε̇ᵀ − γ D_a) | learning and forgetting (eqs. 9, 10) |
+//! | γ = a / (1 + b ‖ε_track‖) | forgetting rate (eq. 11) |
+
+use crate::math::Real;
+use nalgebra::{SMatrix, SVector};
+
+/// A 7-vector (one limb's joint space).
+pub type V7 = SVector<Real, 7>;
+/// A 7×7 matrix.
+pub type M7 = SMatrix<Real, 7, 7>;
+
+/// Torques and adaptation rates of one limb for one evaluation.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct AdaptiveTerms {
+    /// τ_PD [N·m].
+    pub tau_pd: V7,
+    /// τ_aPD [N·m].
+    pub tau_apd: V7,
+    /// K̇_a [N·m/(rad·s)].
+    pub k_a_rate: M7,
+    /// Ḋ_a [N·m·s/(rad·s)].
+    pub d_a_rate: M7,
+    /// γ [see eq. 11].
+    pub gamma: Real,
+}
+
+/// Gains of one limb.
+#[derive(Clone, Copy, Debug)]
+pub struct LimbGains {
+    /// Diagonal of K [N·m/rad].
+    pub k: V7,
+    /// Diagonal of D [N·m·s/rad].
+    pub d: V7,
+    /// Diagonal of Q_P.
+    pub q_p: V7,
+    /// Diagonal of Q_D.
+    pub q_d: V7,
+    /// κ [s].
+    pub kappa: Real,
+    /// a of eq. (11).
+    pub a: Real,
+    /// b of eq. (11) [1/rad].
+    pub b: Real,
+}
+
+/// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`.
+pub fn adaptive_terms(g: &LimbGains, e: &V7, ed: &V7, k_a: &M7, d_a: &M7) -> AdaptiveTerms {
+    let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
+    let tau_apd = k_a * e + d_a * ed;
+    let track = e + ed * g.kappa;
+    let gamma = g.a / (1.0 + g.b * track.norm());
+    let mut k_a_rate = track * e.transpose() - k_a * gamma;
+    let mut d_a_rate = track * ed.transpose() - d_a * gamma;
+    for r in 0..7 {
+        k_a_rate.row_mut(r).scale_mut(g.q_p[r]);
+        d_a_rate.row_mut(r).scale_mut(g.q_d[r]);
+    }
+    AdaptiveTerms { tau_pd, tau_apd, k_a_rate, d_a_rate, gamma }
+}
+
+/// Clamps `tau` into `[lo, hi]` and returns the utilisation τ/τ_limit: `τ/hi` for τ ≥ 0 and
+/// `τ/|lo|` for τ < 0, so it lies in [−1, 1] and reaches ±1 when the joint saturates.
+#[inline]
+pub fn limit_torque(tau: Real, lo: Real, hi: Real) -> (Real, Real) {
+    let t = tau.clamp(lo, hi);
+    let util = if t >= 0.0 {
+        if hi > 0.0 { t / hi } else { 0.0 }
+    } else if lo < 0.0 {
+        t / -lo
+    } else {
+        0.0
+    };
+    (t, util)
+}

@@ -1,0 +1,223 @@
+//! The `Human` in closed loop (issue 4): posture holding, tracking, the reaction-time argument,
+//! adaptive impedance in a divergent force field, torque limits, save/restore and bad input.
+
+use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
+use dhm_core::ik::IkSettings;
+use dhm_core::math::{Real, Vec3};
+use dhm_core::spatial::{Force, SpatialTransform};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, Human, HumanError};
+
+const G: Vec3 = Vec3::new(0.0, 0.0, -9.81);
+const DT: Real = 1e-3;
+
+fn human(params: ControlParams) -> Human {
+    let data = BodyData::builtin_male().unwrap();
+    let hm = HumanModel::build(&data, &Subject::default_for(&data)).unwrap();
+    let mut h = Human::new(hm, params, IkSettings::default()).unwrap();
+    h.reset(&BaseMotion::fixed(G));
+    h
+}
+
+/// Rest targets: where the four tips are in the seated posture (seat frame). The human then
+/// settles for 1 s on them (the IK's posture row first moves the arms in their nullspace
+/// towards the natural posture).
+fn rest_targets(h: &mut Human) -> [Option<SpatialTransform>; 4] {
+    let out = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &[]).unwrap();
+    let t: Vec<_> = out.limbs.iter().map(|l| Some(l.tip_pose)).collect();
+    let t = [t[0], t[1], t[2], t[3]];
+    for _ in 0..1000 {
+        h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap();
+    }
+    t
+}
+
+fn arm_dofs(h: &Human) -> [usize; 7] {
+    h.human_model().limb(Limb::RightArm).dofs
+}
+
+#[test]
+fn seated_human_holds_its_posture_for_10_s() {
+    let mut h = human(ControlParams::default());
+    let targets = rest_targets(&mut h);
+    let mut max_drift: Real = 0.0;
+    let mut max_defl: Real = 0.0;
+    for _ in 0..10_000 {
+        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &[]).unwrap();
+        for (l, t) in out.limbs.iter().zip(&targets) {
+            max_drift = max_drift.max((l.tip_pose.translation - t.unwrap().translation).norm());
+        }
+        max_defl = max_defl.max(out.deflection.amax());
+    }
+    // Bound: 5 mm end-effector drift and 0.02 rad joint deflection over 10 s.
+    assert!(max_drift < 5e-3, "end-effector drift {max_drift} m");
+    assert!(max_defl < 0.02, "joint deflection {max_defl} rad");
+}
+
+#[test]
+fn hand_follows_a_10_cm_circle_at_half_a_hertz() {
+    let mut h = human(ControlParams::default());
+    let mut targets = rest_targets(&mut h);
+    let centre = targets[0].unwrap();
+    let mut max_err: Real = 0.0;
+    let mut last_target = centre;
+    for k in 0..4000 {
+        let t = k as Real * DT;
+        let phase = 2.0 * std::f64::consts::PI * 0.5 * t;
+        // Circle of radius 0.1 m about the rest point in the seat's y–z plane; the radius is
+        // ramped in over 0.5 s so that the target starts at the hand.
+        let ramp = (t / 0.5).min(1.0);
+        let offset = Vec3::new(0.0, 0.1 * ramp * phase.sin(), 0.1 * ramp * phase.cos());
+        let target = SpatialTransform { translation: centre.translation + offset, ..centre };
+        targets[0] = Some(target);
+        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &[]).unwrap();
+        if t > 1.0 {
+            max_err = max_err.max((out.limbs[0].tip_pose.translation - last_target.translation).norm());
+        }
+        last_target = target;
+    }
+    // Bound: 3 cm, i.e. the hand lags a target moving at 0.31 m/s by less than 0.1 s (the
+    // reference filter's 2/ω_r = 50 ms plus the PD loop).
+    assert!(max_err < 0.03, "tracking error {max_err} m");
+}
+
+/// Peak deflection of the joints that carry the arm against the vertical acceleration
+/// (shoulder flexion and elbow flexion) after a step in the seat's acceleration. The other arm
+/// joints are left out: as the torso sways, the IK's posture row re-configures the arm in its
+/// nullspace, which moves q_ref of shoulder rotation and pronation independently of T_r.
+fn peak_arm_deflection_after_seat_step(t_r: Real) -> Real {
+    let mut h = human(ControlParams { reaction_time_s: t_r, ..ControlParams::default() });
+    let targets = rest_targets(&mut h);
+    let dofs = [h.model().dof_index("r_shoulder_flex").unwrap(), h.model().dof_index("r_elbow_flex").unwrap()];
+    // The seat accelerates upward by 5 m/s² at t = 0 (specific force 14.81 m/s² up).
+    let seat = BaseMotion::from_classical(SpatialTransform::identity(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::new(0.0, 0.0, 5.0), G);
+    let mut peak: Real = 0.0;
+    for _ in 0..800 {
+        let out = h.step(DT, &seat, &targets, &[]).unwrap();
+        for &d in &dofs {
+            peak = peak.max(out.deflection[d].abs());
+        }
+    }
+    peak
+}
+
+#[test]
+fn deflection_after_a_seat_step_grows_with_reaction_time() {
+    let d: Vec<Real> = [0.2, 0.1, 0.05, 0.0].iter().map(|&t| peak_arm_deflection_after_seat_step(t)).collect();
+    assert!(d[0] > d[1] && d[1] > d[2] && d[2] > d[3], "peaks for T_r = 0.2, 0.1, 0.05, 0: {d:?}");
+    assert!(d[3] < 0.25 * d[1], "T_r → 0 removes most of the deflection: {d:?}");
+}
+
+/// Divergent field: F = k (p − p_ref) at the grip, for `field_s` seconds, then off.
+fn divergent_field_run(params: ControlParams, k_field: Real, field_s: Real, total_s: Real) -> (Real, Real, Real) {
+    let mut h = human(params);
+    let targets = rest_targets(&mut h);
+    let grip = h.model().frame_id("r_grip").unwrap();
+    let p_ref = targets[0].unwrap().translation;
+    let mut max_dev_field: Real = 0.0;
+    let mut ka_at_off = 0.0;
+    let mut ka_end = 0.0;
+    let mut p = p_ref;
+    let n = (total_s / DT) as usize;
+    for k in 0..n {
+        let t = k as Real * DT;
+        let on = t < field_s;
+        // A tiny push starts the divergence deterministically.
+        // The field acts within 0.1 m of the reference; beyond, its force stays at k·0.1 m.
+        let mut dev = p - p_ref + Vec3::new(0.0, 0.0, 1e-3);
+        if dev.norm() > 0.1 {
+            dev *= 0.1 / dev.norm();
+        }
+        let w = if on { vec![ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), dev * k_field) }] } else { vec![] };
+        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        p = out.limbs[0].tip_pose.translation;
+        let ka = out.limbs[0].k_a.norm();
+        if on {
+            max_dev_field = max_dev_field.max((p - p_ref).norm());
+            ka_at_off = ka;
+        }
+        ka_end = ka;
+    }
+    (max_dev_field, ka_at_off, ka_end)
+}
+
+#[test]
+fn adaptive_impedance_holds_the_hand_in_a_divergent_field_and_forgets_afterwards() {
+    let k_field = 400.0; // N/m, above the fixed PD's end-point stiffness
+    let fixed = ControlParams { learning_p: 0.0, learning_d: 0.0, ..ControlParams::default() };
+    let (dev_fixed, _, _) = divergent_field_run(fixed, k_field, 3.0, 3.0);
+    let (dev_adapt, ka_off, ka_end) = divergent_field_run(ControlParams::default(), k_field, 3.0, 6.0);
+    assert!(dev_fixed > 0.05, "fixed PD should let the hand drift away: {dev_fixed} m");
+    assert!(dev_adapt < 0.5 * dev_fixed && dev_adapt < 0.05, "adaptive: {dev_adapt} m vs fixed {dev_fixed} m");
+    assert!(ka_off > 0.0 && ka_end < 0.5 * ka_off, "K_a should decay after the field: {ka_off} → {ka_end}");
+}
+
+fn hand_load_run(strength: Real, load_n: Real) -> (Real, Real, Real) {
+    let mut h = human(ControlParams { strength, ..ControlParams::default() });
+    let targets = rest_targets(&mut h);
+    let grip = h.model().frame_id("r_grip").unwrap();
+    let dofs = arm_dofs(&h);
+    let (lo, hi) = h.model().torque_limits();
+    let mut peak_util: Real = 0.0;
+    let mut peak_defl: Real = 0.0;
+    let mut worst_excess: Real = Real::NEG_INFINITY;
+    for k in 0..2000 {
+        let f = if k > 100 { load_n } else { 0.0 };
+        let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, -f)) }];
+        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        for &d in &dofs {
+            peak_util = peak_util.max(out.utilisation[d].abs());
+            peak_defl = peak_defl.max(out.deflection[d].abs());
+            worst_excess = worst_excess.max(out.tau[d] - strength * hi[d]).max(strength * lo[d] - out.tau[d]);
+        }
+    }
+    (peak_util, peak_defl, worst_excess)
+}
+
+#[test]
+fn reduced_strength_saturates_under_a_load_full_strength_holds() {
+    let load = 100.0;
+    let (u_full, d_full, x_full) = hand_load_run(1.0, load);
+    let (u_weak, d_weak, x_weak) = hand_load_run(0.8, load);
+    assert!(u_full < 1.0, "full strength holds: utilisation {u_full}");
+    assert!((u_weak - 1.0).abs() < 1e-12, "strength 0.8 saturates: utilisation {u_weak}");
+    assert!(d_weak > 2.0 * d_full, "deflection grows: {d_weak} vs {d_full}");
+    assert!(x_full <= 1e-12 && x_weak <= 1e-12, "limits never exceeded");
+}
+
+#[test]
+fn restored_state_reproduces_the_run_bit_for_bit() {
+    let mut h = human(ControlParams::default());
+    let targets = rest_targets(&mut h);
+    let seat = BaseMotion::from_specific_force(SpatialTransform::identity(), Vec3::new(0.1, -0.2, 0.05), Vec3::new(60.0, 0.0, 0.0), Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.5, 3.0, 9.81));
+    for _ in 0..100 {
+        h.step(DT, &seat, &targets, &[]).unwrap();
+    }
+    let saved = serde_json::to_string(h.state()).unwrap();
+    let mut a = Vec::new();
+    for _ in 0..200 {
+        a.push(h.step(DT, &seat, &targets, &[]).unwrap().q.clone());
+    }
+    let mut h2 = human(ControlParams::default());
+    h2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
+    for qa in &a {
+        let qb = &h2.step(DT, &seat, &targets, &[]).unwrap().q;
+        assert!(qa.iter().zip(qb.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    }
+}
+
+#[test]
+fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
+    let mut h = human(ControlParams::default());
+    let mut seat = BaseMotion::fixed(G);
+    seat.acceleration.linear.z = f64::NAN;
+    let e = h.step(DT, &seat, &[None; 4], &[]).unwrap_err();
+    assert!(matches!(e, HumanError::NonFinite { .. }) && e.to_string().contains("seat acceleration"), "{e}");
+    let grip = h.model().frame_id("r_grip").unwrap();
+    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::new(f64::INFINITY, 0.0, 0.0), Vec3::zeros()) }];
+    let e = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &w).unwrap_err();
+    assert!(e.to_string().contains("external wrench"), "{e}");
+    let e = ControlParams::from_table(&toml::from_str("reaction_time_s = -1.0").unwrap()).unwrap_err();
+    assert!(e.to_string().contains("reaction_time_s"), "{e}");
+    let e = ControlParams::from_table(&toml::from_str("reaction_tme_s = 0.1").unwrap()).unwrap_err();
+    assert!(e.to_string().contains("reaction_tme_s"), "{e}");
+}
