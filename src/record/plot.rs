@@ -86,6 +86,9 @@ fn values(rec: &Recorder, s: &SeriesSpec) -> Result<Vec<(f64, f64)>, RecordError
         .collect())
 }
 
+/// A line ready to draw: legend, palette index, points.
+type Line = (String, usize, Vec<(f64, f64)>);
+
 /// Draws a figure to a PNG file, one line per series and condition.
 pub fn plot_panels(path: impl AsRef<Path>, fig: &FigureSpec, conditions: &[(&str, &Recorder)]) -> Result<(), RecordError> {
     ensure_font()?;
@@ -96,7 +99,7 @@ pub fn plot_panels(path: impl AsRef<Path>, fig: &FigureSpec, conditions: &[(&str
         std::fs::create_dir_all(dir).map_err(|source| RecordError::Io { path: shown.clone(), source })?;
     }
     // Gather the data first, so a missing channel is an error before anything is drawn.
-    let mut data: Vec<Vec<(String, usize, Vec<(f64, f64)>)>> = Vec::new();
+    let mut data: Vec<Vec<Line>> = Vec::new();
     for panel in &fig.panels {
         let mut lines = Vec::new();
         for (si, s) in panel.series.iter().enumerate() {

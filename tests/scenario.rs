@@ -1,0 +1,84 @@
+//! The scenario schema: the built-in paper study, round trips, and errors that name the key.
+
+use dhm::scenario::{GustFrameSpec, Integrator, Scenario};
+
+#[test]
+fn builtin_is_the_papers_study() {
+    let s = Scenario::builtin();
+    assert_eq!(s.conditions.len(), 3);
+    let c: Vec<(f64, f64)> = s.conditions.iter().map(|c| (c.reaction_time_s, c.strength_factor)).collect();
+    assert_eq!(c, vec![(0.1, 1.0), (0.2, 1.0), (0.1, 0.8)]);
+    assert_eq!((s.gust.amplitude_mps, s.gust.onset_s, s.gust.duration_s), (28.0, 0.5, 0.5));
+    assert_eq!(s.gust.direction, [0.0, 1.0, 1.0]);
+    assert_eq!(s.gust.frame, GustFrameSpec::BodyFrozenAtOnset);
+    assert_eq!(s.trim.altitude_m, 1500.0);
+    assert!((s.trim.airspeed_mps - 220.1 * 0.3048).abs() < 0.01, "Airplane A cruise");
+    assert!(s.duration_s >= 5.0 && s.duration_s == 10.0);
+    assert_eq!(s.step_s, 0.001);
+    assert_eq!(s.n_steps(), 10_000);
+    assert_eq!(s.integrator, Integrator::Rk4);
+    assert_eq!((s.pilot.stature_m, s.pilot.mass_kg), (1.75, 80.0));
+    assert!(s.airframe.is_builtin() && s.cockpit.is_builtin());
+    s.load_airframe().expect("builtin airframe");
+    s.load_cockpit().expect("builtin cockpit");
+    assert!(matches!(s.wind().expect("gust"), aircraft::Wind::Gust(_)));
+    // The roll controller's travel equals the built-in stick's (n_G = 1, ±17.5°).
+    assert!((s.roll_controller.output_limits_rad[1] - 17.5f64.to_radians()).abs() < 1e-12);
+}
+
+#[test]
+fn round_trips_through_toml() {
+    let s = Scenario::builtin();
+    let text = s.to_toml_string().expect("serialise");
+    let back = Scenario::from_toml_str(&text).expect("parse back");
+    assert_eq!(back, s);
+}
+
+fn err_of(text: &str) -> String {
+    match Scenario::from_toml_str(text) {
+        Ok(_) => panic!("accepted a malformed scenario"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn malformed_scenarios_name_the_key() {
+    let good = dhm::scenario::PAPER_TOML;
+    let e = err_of(&good.replace("amplitude_mps = 28.0", "amplitude_mps = \"x\""));
+    assert!(e.contains("amplitude_mps"), "{e}");
+    let e = err_of(&good.replace("amplitude_mps = 28.0", "amplitude_mps = 28.0\namplitude = 3.0"));
+    assert!(e.contains("unknown field") && e.contains("amplitude"), "{e}");
+    let e = err_of(&good.replace("duration_s = 10.0", "duration_s = 3.0"));
+    assert!(e.contains("duration_s") && e.contains("5 s"), "{e}");
+    let e = err_of(&good.replace("strength_factor = 0.8", "strength_factor = -0.8"));
+    assert!(e.contains("condition[2].strength_factor"), "{e}");
+    let e = err_of(&good.replace("direction = [0.0, 1.0, 1.0]", "direction = [0.0, 0.0, 0.0]"));
+    assert!(e.contains("gust.direction"), "{e}");
+    let e = err_of(&good.replace("integrator = \"rk4\"", "integrator = \"leapfrog\""));
+    assert!(e.contains("leapfrog") || e.contains("integrator"), "{e}");
+    let e = err_of(&good.replace("kp = 0.2", "kp = -1.0"));
+    assert!(e.contains("roll_controller") && e.contains("kp"), "{e}");
+    let e = err_of(&good.replace("name = \"FS_Tr0.2\"", "name = \"FS_Tr0.1\""));
+    assert!(e.contains("condition[1].name") && e.contains("duplicate"), "{e}");
+    let e = err_of("name = \"x\"");
+    assert!(e.contains("missing field"), "{e}");
+}
+
+#[test]
+fn files_resolve_relative_to_the_scenario() {
+    let dir = std::env::temp_dir().join(format!("dhm-scenario-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    std::fs::write(dir.join("my_cockpit.toml"), dhm::cockpit::CENTRE_STICK_TOML).expect("write cockpit");
+    let text = dhm::scenario::PAPER_TOML.replace("[cockpit]\nfile = \"builtin\"", "[cockpit]\nfile = \"my_cockpit.toml\"");
+    assert!(text.contains("my_cockpit.toml"));
+    std::fs::write(dir.join("s.toml"), &text).expect("write scenario");
+    let s = Scenario::from_file(dir.join("s.toml")).expect("parse");
+    assert_eq!(s.load_cockpit().expect("relative cockpit"), dhm::cockpit::CockpitLayout::builtin());
+    let bad = text.replace("my_cockpit.toml", "missing.toml");
+    std::fs::write(dir.join("s2.toml"), bad).expect("write");
+    let e = Scenario::from_file(dir.join("s2.toml")).expect("parse").load_cockpit().expect_err("missing");
+    assert!(e.to_string().contains("cockpit.file") && e.to_string().contains("missing.toml"), "{e}");
+    let e = Scenario::from_file(dir.join("nope.toml")).expect_err("no file");
+    assert!(e.to_string().contains("nope.toml"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
