@@ -15,6 +15,7 @@ pub mod math;
 pub mod model;
 pub mod samples;
 pub mod spatial;
+pub mod urdf;
 
 pub use error::{DimError, ModelError, NonFiniteError};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};

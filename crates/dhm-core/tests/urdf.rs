@@ -1,0 +1,151 @@
+//! URDF export and import: round trips (human, random trees), the rpy convention, the import
+//! report, and bad input.
+
+use dhm_core::algo::{forward_kinematics, rnea, update_frame_placements};
+use dhm_core::anthropometry::HumanModel;
+use dhm_core::math::{DVec, Mat3, Vec3};
+use dhm_core::samples::random_tree;
+use dhm_core::urdf::{from_urdf_str, matrix_from_rpy, rpy_from_matrix, to_urdf, UrdfError};
+use dhm_core::{BaseMotion, JointKind, Model};
+
+fn assert_same(a: &Model, b: &Model) {
+    assert_eq!(a.num_bodies(), b.num_bodies());
+    assert_eq!(a.nv(), b.nv());
+    for ba in a.bodies() {
+        let bb = b.body(b.body_id(&ba.name).expect("body survives"));
+        let n = &ba.name;
+        assert_eq!(ba.parent.map(|p| &a.body(p).name), bb.parent.map(|p| &b.body(p).name), "{n} parent");
+        assert_eq!(ba.joint.name, bb.joint.name);
+        assert!((ba.inertia.mass - bb.inertia.mass).abs() < 1e-12, "{n} mass");
+        assert!((ba.inertia.com - bb.inertia.com).norm() < 1e-12, "{n} com");
+        assert!((ba.inertia.inertia_com - bb.inertia.inertia_com).abs().max() < 1e-12, "{n} inertia");
+        let (xa, xb) = (&ba.joint.parent_from_joint, &bb.joint.parent_from_joint);
+        assert!((xa.rotation - xb.rotation).abs().max() < 1e-12 && (xa.translation - xb.translation).norm() < 1e-12, "{n} placement");
+        match (&ba.joint.kind, &bb.joint.kind) {
+            (JointKind::Revolute { axis: aa }, JointKind::Revolute { axis: ab }) => {
+                assert!((aa - ab).norm() < 1e-12, "{n} axis");
+                assert_eq!(ba.joint.limits, bb.joint.limits, "{n} limits");
+            }
+            (JointKind::Fixed, JointKind::Fixed) => {}
+            _ => panic!("{n}: joint kind changed"),
+        }
+    }
+    assert_eq!(a.dof_names().collect::<Vec<_>>(), b.dof_names().collect::<Vec<_>>());
+    assert_eq!(a.frames().len(), b.frames().len());
+    for fa in a.frames() {
+        let fb = b.frame(b.frame_id(&fa.name).expect("frame survives"));
+        assert_eq!(a.body(fa.body).name, b.body(fb.body).name);
+        assert!((fa.body_from_frame.translation - fb.body_from_frame.translation).norm() < 1e-12);
+        assert!((fa.body_from_frame.rotation - fb.body_from_frame.rotation).abs().max() < 1e-12);
+    }
+}
+
+#[test]
+fn human_round_trip() {
+    let h = HumanModel::builtin_male().expect("human");
+    let text = to_urdf(&h.model);
+    let imp = from_urdf_str(&text).expect("re-import");
+    assert!(imp.warnings.is_empty(), "{:?}", imp.warnings);
+    assert_same(&h.model, &imp.model);
+    // Same dynamics.
+    let base = BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81));
+    let z = DVec::zeros(34);
+    let t1 = rnea(&h.model, &mut h.model.make_data(), &base, &h.q_seated, &z, &z, None).expect("rnea").clone();
+    let t2 = rnea(&imp.model, &mut imp.model.make_data(), &base, &h.q_seated, &z, &z, None).expect("rnea").clone();
+    assert!((t1 - t2).amax() < 1e-10);
+    // Asymmetric limits are in the extension; effort is the larger magnitude.
+    assert!(text.contains("<limit lower=\"0\" upper=\"2.2689280275926285\" effort=\"224\""), "knee limit line");
+    assert!(text.contains("tau_min=\"-224\" tau_max=\"120\""));
+}
+
+#[test]
+fn random_tree_round_trip() {
+    for seed in 0..20 {
+        let m = random_tree(12, seed);
+        let imp = from_urdf_str(&to_urdf(&m)).expect("re-import");
+        assert_same(&m, &imp.model);
+    }
+}
+
+#[test]
+fn rpy_convention_is_urdf() {
+    let (r, p, y): (f64, f64, f64) = (0.3, -0.7, 1.1);
+    let rx = Mat3::new(1.0, 0.0, 0.0, 0.0, r.cos(), -r.sin(), 0.0, r.sin(), r.cos());
+    let ry = Mat3::new(p.cos(), 0.0, p.sin(), 0.0, 1.0, 0.0, -p.sin(), 0.0, p.cos());
+    let rz = Mat3::new(y.cos(), -y.sin(), 0.0, y.sin(), y.cos(), 0.0, 0.0, 0.0, 1.0);
+    let expected = rz * ry * rx;
+    assert!((matrix_from_rpy(&Vec3::new(r, p, y)) - expected).abs().max() < 1e-15);
+    assert!((rpy_from_matrix(&expected) - Vec3::new(r, p, y)).norm() < 1e-12);
+    // A hand-written URDF: the child is yawed 90° then the tip sits 1 m along the child's x.
+    let xml = r#"<robot name="t">
+      <link name="world"/>
+      <link name="a"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1"/></inertial></link>
+      <joint name="j" type="fixed"><parent link="world"/><child link="a"/><origin xyz="0 0 1" rpy="0 0 1.5707963267948966"/></joint>
+      <link name="b"><inertial><origin xyz="0.5 0 0" rpy="0 1.5707963267948966 0"/><mass value="2"/><inertia ixx="1" iyy="2" izz="3"/></inertial></link>
+      <joint name="k" type="continuous"><parent link="a"/><child link="b"/><origin xyz="1 0 0"/><axis xyz="0 0 1"/></joint>
+    </robot>"#;
+    let imp = from_urdf_str(xml).expect("import");
+    let m = &imp.model;
+    let mut d = m.make_data();
+    forward_kinematics(m, &mut d, &BaseMotion::fixed(Vec3::zeros()), &DVec::zeros(1)).expect("fk");
+    update_frame_placements(m, &mut d);
+    let b = m.body_id("b").expect("b");
+    assert!((d.world_from_body[b.0].translation - Vec3::new(0.0, 1.0, 1.0)).norm() < 1e-12);
+    // Inertial rpy: pitch 90° maps the principal x axis (1) onto −z of the link, z (3) onto x.
+    let i = m.body(b).inertia.inertia_com;
+    assert!((i[(0, 0)] - 3.0).abs() < 1e-12 && (i[(2, 2)] - 1.0).abs() < 1e-12 && (i[(1, 1)] - 2.0).abs() < 1e-12);
+    // Continuous: no position limits; no <limit>: unlimited torque.
+    let l = m.dof_limits(0);
+    assert!(l.q_min == f64::NEG_INFINITY && l.q_max == f64::INFINITY && l.tau_max == f64::INFINITY);
+}
+
+#[test]
+fn import_report_lists_what_is_dropped() {
+    let xml = r#"<robot name="t">
+      <link name="base"/>
+      <link name="a"><visual><geometry><box size="1 1 1"/></geometry></visual><collision/></link>
+      <link name="b"/>
+      <link name="c"/>
+      <link name="island"/>
+      <joint name="ja" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="10" velocity="2"/><dynamics damping="0.5" friction="0.1"/></joint>
+      <joint name="jb" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="10" velocity="2"/><mimic joint="ja"/></joint>
+      <joint name="loop" type="fixed"><parent link="b"/><child link="a"/></joint>
+      <transmission name="tr"/>
+    </robot>"#;
+    let imp = from_urdf_str(xml).expect("import");
+    let w = imp.warnings.join("\n");
+    for needle in ["<visual>", "<collision>", "damping=\"0.5\"", "<mimic>", "loop", "<transmission>", "several root links", "island"] {
+        assert!(w.contains(needle), "report lacks {needle}:\n{w}");
+    }
+    assert_eq!(imp.model.nv(), 2);
+    let l = imp.model.dof_limits(0);
+    assert_eq!((l.q_min, l.q_max, l.tau_min, l.tau_max, l.velocity), (-1.0, 1.0, -10.0, 10.0, 2.0));
+}
+
+fn err(xml: &str) -> UrdfError {
+    match from_urdf_str(xml) {
+        Ok(_) => panic!("accepted bad URDF"),
+        Err(e) => e,
+    }
+}
+
+#[test]
+fn bad_urdf_gives_typed_errors() {
+    let e = err("<robot name=\"t\"><link name=\"a\"></robot>");
+    assert!(matches!(e, UrdfError::Xml(_)) && e.to_string().contains("1:"), "{e}");
+    let e = err("<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+    assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "slide" && joint_type == "prismatic"), "{e}");
+    assert!(e.to_string().contains("unsupported"));
+    let e = err("<robot><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"nowhere\"/></joint></robot>");
+    assert!(e.to_string().contains("nowhere") && e.to_string().contains("joint 'j'"), "{e}");
+    let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1 x 0\"/></joint></robot>");
+    assert!(e.to_string().contains("axis") && e.to_string().contains("'1 x 0'"), "{e}");
+    let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 0\"/></joint></robot>");
+    assert!(matches!(e, UrdfError::Model(_)) && e.to_string().contains("'j' axis"), "{e}");
+    let e = err("<model/>");
+    assert!(e.to_string().contains("<robot>"), "{e}");
+    let e = err("<robot><link name=\"a\"><inertial><mass value=\"-1\"/></inertial></link><link name=\"b\"/><joint name=\"j\" type=\"fixed\"><parent link=\"b\"/><child link=\"a\"/></joint></robot>");
+    assert!(e.to_string().contains("negative mass") && e.to_string().contains("'a'"), "{e}");
+    let e: dhm_core::ModelError = err("<robot").into();
+    assert!(e.to_string().starts_with("URDF"));
+}
