@@ -28,7 +28,7 @@ pub enum Sex {
 pub struct Sourced {
     /// The value, in the unit its key names.
     pub value: Real,
-    /// Where it comes from ([V], [C], [M] tags as in `reference/human.md`).
+    /// Where it comes from (`[V]`, `[C]`, `[M]` tags as in `reference/human.md`).
     pub source: String,
 }
 
