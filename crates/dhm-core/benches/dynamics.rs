@@ -28,7 +28,56 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model, frame: FrameId) {
     g.finish();
 }
 
+/// One step of the unactuated skeleton (no IK, no control), for comparison with MuJoCo's
+/// step of a humanoid of the same shape: semi-implicit Euler (1 ABA) and RK4 (4 ABA).
+fn bench_skeleton_step(c: &mut Criterion, model: &Model) {
+    let n = model.nv();
+    let base = BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81));
+    let mut data = model.make_data();
+    let tau = DVec::zeros(n);
+    let dt = 1e-3;
+    let mut g = c.benchmark_group("skeleton/human");
+    let (mut q, mut v) = (model.neutral(), DVec::zeros(n));
+    g.bench_function("euler_step", |b| {
+        b.iter(|| {
+            if let Ok(a) = algo::aba(model, &mut data, &base, &q, &v, &tau, None) {
+                v.axpy(dt, a, 1.0);
+                q.axpy(dt, &v, 1.0);
+            }
+        })
+    });
+    let (mut q, mut v) = (model.neutral(), DVec::zeros(n));
+    let (mut qt, mut vt) = (q.clone(), v.clone());
+    let mut ks: Vec<(DVec, DVec)> = vec![(DVec::zeros(n), DVec::zeros(n)); 4];
+    g.bench_function("rk4_step", |b| {
+        b.iter(|| {
+            for s in 0..4 {
+                let h = [0.0, 0.5, 0.5, 1.0][s] * dt;
+                qt.copy_from(&q);
+                vt.copy_from(&v);
+                if s > 0 {
+                    qt.axpy(h, &ks[s - 1].0, 1.0);
+                    vt.axpy(h, &ks[s - 1].1, 1.0);
+                }
+                if let Ok(a) = algo::aba(model, &mut data, &base, &qt, &vt, &tau, None) {
+                    ks[s].1.copy_from(a);
+                }
+                ks[s].0.copy_from(&vt);
+            }
+            for (s, w) in [1.0, 2.0, 2.0, 1.0].iter().enumerate() {
+                q.axpy(dt * w / 6.0, &ks[s].0, 1.0);
+                v.axpy(dt * w / 6.0, &ks[s].1, 1.0);
+            }
+        })
+    });
+    g.finish();
+}
+
 fn benches(c: &mut Criterion) {
+    let human = dhm_core::HumanModel::builtin_male().expect("the built-in human builds");
+    let grip = human.model.frame_id("r_grip").expect("the human has r_grip");
+    bench_model(c, "human", &human.model, grip);
+    bench_skeleton_step(c, &human.model);
     let arm = samples::arm7();
     bench_model(c, "arm7", &arm, arm.frame_id("r_grip").expect("arm7 has r_grip"));
 }

@@ -11,6 +11,7 @@
 pub mod algo;
 pub mod anthropometry;
 pub mod error;
+pub mod ik;
 pub mod math;
 pub mod model;
 pub mod samples;
@@ -20,3 +21,4 @@ pub mod urdf;
 pub use error::{DimError, ModelError, NonFiniteError};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};
 pub use anthropometry::{BodyData, HumanModel, Limb, LimbChain, Sex, Subject};
+pub use ik::{IkError, IkResult, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, TorsoPrism};

@@ -374,7 +374,7 @@ impl ModelBuilder {
                 if l.tau_min.is_nan() || l.tau_max.is_nan() || l.tau_min > l.tau_max {
                     return Err(ModelError::Invalid { what: format!("joint '{jn}' torque limits"), why: format!("need tau_min ≤ tau_max, got [{}, {}]", l.tau_min, l.tau_max) });
                 }
-                if !(l.velocity > 0.0) {
+                if l.velocity.is_nan() || l.velocity <= 0.0 {
                     return Err(ModelError::Invalid { what: format!("joint '{jn}' velocity limit"), why: format!("must be positive, got {}", l.velocity) });
                 }
                 b.dof = Some(dof_body.len());

@@ -1,0 +1,662 @@
+//! Joint-limited inverse kinematics of the four 7-DOF limbs (paper §II-B, eqs. 1–5).
+//!
+//! One [`LimbIk`] per limb, built once on the limb's own model (a [`SubModel`](crate::SubModel)
+//! with the shoulder or hip as base). Each [`LimbIk::solve`] iterates k = 1, 2, … from the last
+//! call's q_ref (or a given start), solving the bounded least-squares problem
+//!
+//! ```text
+//! min ½‖R Δq − s‖²   s.t.  q_min − q ≤ Δq ≤ q_max − q  (2a, 2b; also |Δq| ≤ max_step),
+//!                          collision rows aᵀΔq ≤ b
+//! R = [w1 J_pos; w2 J_or; λ I; w3 P],  s = [w1 e_pos; w2 e_or; 0; w3 P q_guess]        (3a, 3b)
+//! e_pos = r_ref − r (4),   e_or = Q_ref − Q (5, Q_ref flipped to Q's hemisphere)
+//! ```
+//!
+//! in the *step* Δq = qᵏ − qᵏ⁻¹ (the paper writes the cumulative change; its rows
+//! `e + J Δqᵏ⁻¹` and `λ Δqᵏ⁻¹` are the same problem in the step variable) as a QP with
+//! H = RᵀR, f = −Rᵀs through the [`qp::BoxQp`] trait (Clarabel or a dense active-set method).
+//!
+//! | symbol | meaning | size |
+//! | --- | --- | --- |
+//! | `J_pos` | tip position Jacobian, base axes | 3×7 |
+//! | `J_or` | Jacobian of the tip quaternion `[x y z w]`: `½ [w I − [v]×; −vᵀ] J_ω` | 4×7 |
+//! | `P` | damped nullspace projector `μ² (AᵀA + μ² I)⁻¹`, `A = [w1 J_pos; w2 J_or]` | 7×7 |
+//! | `q_guess` | natural posture minus current q (STM for arms, ankle/knee for legs) | 7 |
+//!
+//! **Frames.** Targets are the pose of the tip frame in the **limb base frame** (the frame of
+//! the limb's root joint at q = 0: x forward, y left, z up, origin at the shoulder or hip
+//! centre); [`LimbIk::solve_in_world`] converts from world coordinates given the base pose.
+//!
+//! **Collision** (arms, if a [`TorsoPrism`] is given): rather than adapting joint limits, the
+//! signed distance d of the elbow → wrist segment to the prism is linearised at its closest
+//! point c and enters the same QP as `−nᵀ J_c Δq ≤ max(d − margin, 0)` (plus a second row at the
+//! segment's other end), once the segment is within `collision_activation_distance`. This is
+//! the limit adaptation the paper describes, written in Cartesian form: it binds exactly the
+//! joint combinations that move the forearm into the torso instead of shrinking each joint's
+//! range, and keeps Δq = 0 feasible. An iterate with the segment inside the prism is never
+//! returned when a start outside was given.
+
+pub mod collision;
+pub mod qp;
+pub mod settings;
+pub mod stm;
+
+pub use collision::TorsoPrism;
+pub use qp::{ActiveSetQp, BoxQp, ClarabelQp, LinearRow, Mat7, QpError, Vec7, MAX_ROWS};
+pub use settings::{IkSettings, QpBackend};
+pub use stm::{StmAngles, StmVariant};
+
+use crate::algo::{forward_kinematics, frame_jacobian, ReferenceFrame};
+use crate::error::DimError;
+use crate::math::{DVec, Real, UnitQuat, Vec3};
+use crate::model::{BaseMotion, BodyId, Data, FrameId, JointKind, Model};
+use crate::spatial::{Motion, SpatialTransform};
+use nalgebra::{Quaternion, SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Which limb a [`LimbIk`] solves (sets the natural posture and the mirroring).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum LimbKind {
+    /// Right arm (shoulder 3, elbow, forearm, wrist 2).
+    RightArm,
+    /// Left arm.
+    LeftArm,
+    /// Right leg (hip 3, knee flexion, knee axial rotation, ankle 2).
+    RightLeg,
+    /// Left leg.
+    LeftLeg,
+}
+
+impl LimbKind {
+    /// True for the arms.
+    pub fn is_arm(self) -> bool {
+        matches!(self, Self::RightArm | Self::LeftArm)
+    }
+    /// +1 for the right side, −1 for the left.
+    pub fn side_sign(self) -> Real {
+        match self {
+            Self::RightArm | Self::RightLeg => 1.0,
+            Self::LeftArm | Self::LeftLeg => -1.0,
+        }
+    }
+    /// The joint axes of CONVENTIONS.md, in DOF order.
+    fn axes(self) -> [Vec3; 7] {
+        let (x, y, z) = (Vec3::x(), Vec3::y(), Vec3::z());
+        let right = if self.is_arm() { [-y, -x, z, -y, z, x, -y] } else { [-y, -x, z, y, z, -y, x] };
+        if self.side_sign() > 0.0 {
+            right
+        } else {
+            right.map(|a| Vec3::new(-a.x, a.y, -a.z))
+        }
+    }
+}
+
+/// Outcome of a solve (a numerical result, not an error).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum IkStatus {
+    /// Position and orientation within tolerance.
+    Converged,
+    /// The iteration limit was hit before convergence (the target is within the limb's reach).
+    IterationLimit,
+    /// The target cannot be reached within the limits (beyond the reach sphere, or the
+    /// iteration stalled away from it); `q` is the closest pose found.
+    OutOfReach,
+}
+
+/// A target pose of the tip frame (in the limb base frame for [`LimbIk::solve`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkTarget {
+    /// Tip frame origin [m].
+    pub position: Vec3,
+    /// Tip frame orientation; must be unit within `IkSettings::quaternion_norm_tolerance`.
+    pub orientation: Quaternion<Real>,
+}
+
+impl IkTarget {
+    /// From a position and a unit quaternion.
+    pub fn new(position: Vec3, orientation: UnitQuat) -> Self {
+        Self { position, orientation: orientation.into_inner() }
+    }
+    /// From a transform (`base_from_tip`).
+    pub fn from_transform(x: &SpatialTransform) -> Self {
+        Self::new(x.translation, x.quaternion())
+    }
+}
+
+/// Result of one solve.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IkResult {
+    /// Converged, iteration limit or out of reach.
+    pub status: IkStatus,
+    /// QP iterations (outer IK iterations) taken.
+    pub iterations: usize,
+    /// Sum of the QP backend's inner iterations over the call.
+    pub qp_iterations: u32,
+    /// ‖r_ref − r‖ at `q` [m].
+    pub position_error: Real,
+    /// Rotation angle between target and reached orientation at `q` [rad].
+    pub orientation_error: Real,
+    /// The returned joint angles (the best iterate; = the new q_ref) [rad], within the limits.
+    pub q: Vec7,
+    /// Signed distance of the elbow → wrist segment to the torso prism at `q` (negative
+    /// inside) [m]; `None` without a prism.
+    pub collision_distance: Option<Real>,
+}
+
+/// Malformed input to the IK.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum IkError {
+    /// A NaN or infinite number in an input.
+    #[error("non-finite value in {what} at index {index}")]
+    NonFinite {
+        /// Which input.
+        what: &'static str,
+        /// First offending index.
+        index: usize,
+    },
+    /// The target quaternion is not unit within tolerance.
+    #[error("target quaternion has norm {norm}, not 1 within {tolerance}")]
+    NonUnitQuaternion {
+        /// Its norm.
+        norm: Real,
+        /// The accepted deviation.
+        tolerance: Real,
+    },
+    /// A vector of the wrong length.
+    #[error(transparent)]
+    Dim(#[from] DimError),
+    /// The tip frame is not in the limb model.
+    #[error("frame index {index} not in the limb model (it has {len} frames)")]
+    UnknownFrame {
+        /// The index.
+        index: usize,
+        /// Number of frames.
+        len: usize,
+    },
+    /// The model is not a 7-DOF limb of the expected kind.
+    #[error("not a {kind:?} limb: {why}")]
+    NotALimb {
+        /// The kind asked for.
+        kind: LimbKind,
+        /// What does not match.
+        why: String,
+    },
+    /// Invalid settings.
+    #[error("IK settings: {0}")]
+    Settings(String),
+    /// The QP backend failed.
+    #[error(transparent)]
+    Qp(#[from] QpError),
+}
+
+/// The QP one IK iteration solves (for tests and alternative backends): min ½xᵀHx + fᵀx,
+/// lo ≤ x ≤ hi, rows.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterationQp {
+    /// H = RᵀR (symmetric positive definite).
+    pub h: Mat7,
+    /// f = −Rᵀs.
+    pub f: Vec7,
+    /// Lower bounds of Δq [rad].
+    pub lo: Vec7,
+    /// Upper bounds of Δq [rad].
+    pub hi: Vec7,
+    /// Collision rows (inactive rows are `0ᵀx ≤ 1`).
+    pub rows: [LinearRow; MAX_ROWS],
+}
+
+enum Backend {
+    Clarabel(Box<ClarabelQp>),
+    ActiveSet(ActiveSetQp),
+}
+
+/// Everything evaluated at one iterate.
+#[derive(Clone, Copy)]
+struct Eval {
+    e_pos: Vec3,
+    e_or: SVector<Real, 4>,
+    quat: UnitQuat,
+    pos_err: Real,
+    or_err: Real,
+    collision: Option<(Real, Real, Vec3)>,
+}
+
+/// Per-call constants derived from the target.
+#[derive(Clone, Copy)]
+struct Goal {
+    position: Vec3,
+    orientation: UnitQuat,
+    /// Natural posture of the shoulder/elbow (arms; NaN entries = no target).
+    posture: Vec7,
+}
+
+/// The IK solver of one limb, with its preallocated workspace.
+pub struct LimbIk {
+    model: Model,
+    data: Data,
+    tip: FrameId,
+    kind: LimbKind,
+    settings: IkSettings,
+    torso: Option<TorsoPrism>,
+    backend: Backend,
+    q_min: Vec7,
+    q_max: Vec7,
+    dof_body: [BodyId; 7],
+    axes: [Vec3; 7],
+    shoulder: Vec3,
+    l_upper: Real,
+    l_fore: Real,
+    wrist_in_tip: Vec3,
+    q_ref: Vec7,
+    q_buf: DVec,
+    base: BaseMotion,
+}
+
+const NONE_POSTURE: Real = Real::NAN;
+
+impl LimbIk {
+    /// Builds the solver for `limb_model` (7 revolute DOF in a chain ending at the body of
+    /// `tip`, axes as in CONVENTIONS.md for `kind`), e.g. `human.subtree(root)?.model`.
+    /// `torso`: the collision prism in the limb base frame (arms only; ignored for legs).
+    /// The initial q_ref is the reference posture q = 0 clamped into the limits.
+    pub fn new(limb_model: &Model, tip: FrameId, kind: LimbKind, settings: IkSettings, torso: Option<TorsoPrism>) -> Result<Self, IkError> {
+        settings.validate()?;
+        let not = |why: String| IkError::NotALimb { kind, why };
+        if tip.0 >= limb_model.frames().len() {
+            return Err(IkError::UnknownFrame { index: tip.0, len: limb_model.frames().len() });
+        }
+        if limb_model.nv() != 7 {
+            return Err(IkError::Dim(DimError { what: "limb model DOF", expected: 7, got: limb_model.nv() }));
+        }
+        let tip_body = limb_model.frame(tip).body;
+        let expected = kind.axes();
+        let mut dof_body = [BodyId(0); 7];
+        let mut axes = [Vec3::zeros(); 7];
+        let (mut q_min, mut q_max) = (Vec7::zeros(), Vec7::zeros());
+        for k in 0..7 {
+            let b = limb_model.dof_body(k);
+            if !limb_model.is_ancestor(b, tip_body) {
+                return Err(not(format!("DOF {k} is not on the chain to the tip frame")));
+            }
+            if k > 0 && !limb_model.is_ancestor(dof_body[k - 1], b) {
+                return Err(not(format!("DOF {k} does not follow DOF {} in the chain", k - 1)));
+            }
+            dof_body[k] = b;
+            let ax = match limb_model.body(b).joint.kind {
+                JointKind::Revolute { axis } => axis,
+                JointKind::Fixed => return Err(not(format!("DOF {k} is not revolute"))),
+            };
+            if (ax - expected[k]).norm() > 1e-6 {
+                return Err(not(format!("DOF {k} ('{}') has axis {:?}, CONVENTIONS.md says {:?}", limb_model.body(b).joint.name, ax.as_slice(), expected[k].as_slice())));
+            }
+            axes[k] = ax;
+            let l = limb_model.dof_limits(k);
+            if !(l.q_min.is_finite() && l.q_max.is_finite() && l.q_min <= l.q_max) {
+                return Err(not(format!("DOF {k} needs finite position limits")));
+            }
+            q_min[k] = l.q_min;
+            q_max[k] = l.q_max;
+        }
+        let mut data = limb_model.make_data();
+        let base = BaseMotion { world_from_base: SpatialTransform::identity(), velocity: Motion::zero(), acceleration: Motion::zero() };
+        let zeros = DVec::zeros(7);
+        forward_kinematics(limb_model, &mut data, &base, &zeros)?;
+        let origin = |k: usize| data.world_from_body[dof_body[k].0].translation;
+        let (shoulder, elbow, wrist) = (origin(0), origin(3), origin(5));
+        if (origin(6) - wrist).norm() > 1e-9 {
+            return Err(not("the two wrist (ankle) joints must share a centre".into()));
+        }
+        let (l_upper, l_fore) = ((elbow - shoulder).norm(), (wrist - elbow).norm());
+        if kind.is_arm() {
+            let down = |v: Vec3| v.norm() > 1e-3 && (v.normalize() + Vec3::z()).norm() < 1e-3;
+            if !(down(elbow - shoulder) && down(wrist - elbow)) {
+                return Err(not("at q = 0 the upper arm and forearm must hang along −z".into()));
+            }
+        }
+        let f = limb_model.frame(tip);
+        let wrist_in_tip = if f.body == dof_body[6] {
+            f.body_from_frame.inverse_transform_point(&Vec3::zeros())
+        } else {
+            let x = data.world_from_body[f.body.0] * f.body_from_frame;
+            x.inverse_transform_point(&wrist)
+        };
+        let backend = match settings.qp_backend {
+            QpBackend::Clarabel => Backend::Clarabel(Box::new(ClarabelQp::new()?)),
+            QpBackend::ActiveSet => Backend::ActiveSet(ActiveSetQp::new()),
+        };
+        let q_ref = Vec7::zeros().sup(&q_min).inf(&q_max);
+        Ok(Self {
+            model: limb_model.clone(),
+            data,
+            tip,
+            kind,
+            settings,
+            torso: if kind.is_arm() { torso } else { None },
+            backend,
+            q_min,
+            q_max,
+            dof_body,
+            axes,
+            shoulder,
+            l_upper,
+            l_fore,
+            wrist_in_tip,
+            q_ref,
+            q_buf: zeros,
+            base,
+        })
+    }
+
+    /// The limb kind.
+    pub fn kind(&self) -> LimbKind {
+        self.kind
+    }
+    /// The settings.
+    pub fn settings(&self) -> &IkSettings {
+        &self.settings
+    }
+    /// The torso prism (arms), limb base frame.
+    pub fn torso(&self) -> Option<&TorsoPrism> {
+        self.torso.as_ref()
+    }
+    /// Position limits `(q_min, q_max)` [rad].
+    pub fn limits(&self) -> (Vec7, Vec7) {
+        (self.q_min, self.q_max)
+    }
+    /// Upper-arm (thigh) and forearm (shank) lengths from the model at q = 0 [m].
+    pub fn segment_lengths(&self) -> (Real, Real) {
+        (self.l_upper, self.l_fore)
+    }
+    /// The current q_ref (start of the next [`solve`](Self::solve) without `q_start`).
+    pub fn q_ref(&self) -> &Vec7 {
+        &self.q_ref
+    }
+    /// Sets q_ref (clamped into the limits).
+    pub fn set_q_ref(&mut self, q: &[Real]) -> Result<(), IkError> {
+        self.q_ref = self.checked_q(q)?;
+        Ok(())
+    }
+
+    fn checked_q(&self, q: &[Real]) -> Result<Vec7, IkError> {
+        crate::error::check_len("q_start", 7, q.len())?;
+        if let Some(index) = q.iter().position(|v| !v.is_finite()) {
+            return Err(IkError::NonFinite { what: "q_start", index });
+        }
+        Ok(Vec7::from_column_slice(q).sup(&self.q_min).inf(&self.q_max))
+    }
+
+    fn fk(&mut self, q: &Vec7) {
+        self.q_buf.copy_from(q);
+        // Sizes are fixed at construction, so this cannot fail.
+        let _ = forward_kinematics(&self.model, &mut self.data, &self.base, &self.q_buf);
+    }
+
+    fn tip_pose(&self) -> SpatialTransform {
+        let f = self.model.frame(self.tip);
+        self.data.world_from_body[f.body.0] * f.body_from_frame
+    }
+
+    fn origin(&self, k: usize) -> Vec3 {
+        self.data.world_from_body[self.dof_body[k].0].translation
+    }
+
+    /// Forward kinematics: the tip pose in the limb base frame, and the elbow (knee) and wrist
+    /// (ankle) joint centres, at `q`.
+    pub fn forward(&mut self, q: &Vec7) -> (SpatialTransform, Vec3, Vec3) {
+        self.fk(q);
+        (self.tip_pose(), self.origin(3), self.origin(5))
+    }
+
+    /// Position Jacobian (3×7, base axes) of a point `p` moving with the body of DOF `last`.
+    fn point_jacobian(&self, p: &Vec3, last: usize) -> SMatrix<Real, 3, 7> {
+        let mut j = SMatrix::<Real, 3, 7>::zeros();
+        for k in 0..=last {
+            let x = &self.data.world_from_body[self.dof_body[k].0];
+            let w = x.rotation * self.axes[k];
+            j.set_column(k, &w.cross(&(p - x.translation)));
+        }
+        j
+    }
+
+    fn validate_target(&self, t: &IkTarget) -> Result<(Vec3, UnitQuat), IkError> {
+        if let Some(index) = t.position.iter().position(|v| !v.is_finite()) {
+            return Err(IkError::NonFinite { what: "target position", index });
+        }
+        if let Some(index) = t.orientation.coords.iter().position(|v| !v.is_finite()) {
+            return Err(IkError::NonFinite { what: "target orientation [x, y, z, w]", index });
+        }
+        let norm = t.orientation.norm();
+        let tolerance = self.settings.quaternion_norm_tolerance;
+        if (norm - 1.0).abs() > tolerance {
+            return Err(IkError::NonUnitQuaternion { norm, tolerance });
+        }
+        Ok((t.position, UnitQuat::new_normalize(t.orientation)))
+    }
+
+    /// The wrist (ankle) centre the target implies, relative to the shoulder (hip), base frame.
+    fn goal_wrist(&self, position: &Vec3, orientation: &UnitQuat) -> Vec3 {
+        position + orientation * self.wrist_in_tip - self.shoulder
+    }
+
+    /// The STM elbow (relative to the limb base frame origin... i.e. absolute, base frame) for
+    /// a target, before projection onto the exact-solution circle; `None` for legs.
+    pub fn stm_elbow(&self, target: &IkTarget) -> Result<Option<Vec3>, IkError> {
+        let (p, r) = self.validate_target(target)?;
+        if !self.kind.is_arm() {
+            return Ok(None);
+        }
+        let w = self.goal_wrist(&p, &r);
+        let s = &self.settings;
+        Ok(Some(self.shoulder + stm::stm_elbow(s.stm_variant, &w, self.l_upper, self.l_fore, s.stm_reference_arm_length, self.kind.side_sign())))
+    }
+
+    /// The arm's natural posture for a target: shoulder and elbow angles from the STM (see
+    /// [`stm`]), entries 4..7 NaN (no target). `None` for legs or degenerate geometry.
+    pub fn natural_posture(&self, target: &IkTarget) -> Result<Option<Vec7>, IkError> {
+        let (p, r) = self.validate_target(target)?;
+        Ok(self.arm_posture(&p, &r, self.q_ref[2]))
+    }
+
+    fn arm_posture(&self, p: &Vec3, r: &UnitQuat, rot_fallback: Real) -> Option<Vec7> {
+        if !self.kind.is_arm() {
+            return None;
+        }
+        let s = &self.settings;
+        let sign = self.kind.side_sign();
+        let w = self.goal_wrist(p, r);
+        let e_stm = stm::stm_elbow(s.stm_variant, &w, self.l_upper, self.l_fore, s.stm_reference_arm_length, sign);
+        let e = stm::swivel_elbow(&w, &e_stm, self.l_upper, self.l_fore)?;
+        // Mirror the left arm into a right arm (y → −y): equal angles by convention.
+        let m = |v: Vec3| Vec3::new(v.x, sign * v.y, v.z);
+        let w_in = w * ((self.l_upper + self.l_fore - 1e-9) / w.norm()).min(1.0);
+        let a = stm::right_arm_angles(&m(e), &m(w_in), self.l_upper, self.l_fore, rot_fallback);
+        let mut out = Vec7::repeat(NONE_POSTURE);
+        for k in 0..4 {
+            out[k] = a[k].clamp(self.q_min[k], self.q_max[k]);
+        }
+        Some(out)
+    }
+
+    fn evaluate(&mut self, q: &Vec7, goal: &Goal) -> Eval {
+        self.fk(q);
+        let x = self.tip_pose();
+        let quat = x.quaternion();
+        let e_pos = goal.position - x.translation;
+        let mut q_goal = goal.orientation.into_inner().coords;
+        if q_goal.dot(&quat.coords) < 0.0 {
+            q_goal = -q_goal;
+        }
+        let e_or = q_goal - quat.coords;
+        let collision = self.torso.map(|t| t.segment_distance(&self.origin(3), &self.origin(5)));
+        Eval { e_pos, e_or, quat, pos_err: e_pos.norm(), or_err: quat.angle_to(&goal.orientation), collision }
+    }
+
+    /// Builds the QP of one iteration at `q` (forward kinematics at q must be current).
+    fn build_qp(&mut self, q: &Vec7, ev: &Eval, goal: &Goal) -> IterationQp {
+        let s = &self.settings;
+        let jac = frame_jacobian(&self.model, &mut self.data, self.tip, ReferenceFrame::LocalWorldAligned);
+        let j_ang: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(0, 0).into_owned();
+        let j_pos: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(3, 0).into_owned();
+        let (v, w) = (ev.quat.imag(), ev.quat.w);
+        let mut m = SMatrix::<Real, 4, 3>::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&((nalgebra::Matrix3::identity() * w - crate::math::skew(&v)) * 0.5));
+        m.fixed_view_mut::<1, 3>(3, 0).copy_from(&(v.transpose() * -0.5));
+        let j_or = m * j_ang;
+        let (w1, w2, lam, w3, mu) = (s.position_weight, s.orientation_weight, s.damping, s.posture_weight, s.nullspace_damping);
+        let a = j_pos.transpose() * j_pos * (w1 * w1) + j_or.transpose() * j_or * (w2 * w2);
+        let mut h = a + Mat7::identity() * (lam * lam);
+        let mut f = -(j_pos.transpose() * ev.e_pos * (w1 * w1) + j_or.transpose() * ev.e_or * (w2 * w2));
+        // Posture target.
+        let mut g = Vec7::zeros();
+        if self.kind.is_arm() {
+            for k in 0..7 {
+                if goal.posture[k].is_finite() {
+                    g[k] = goal.posture[k] - q[k];
+                }
+            }
+        } else {
+            g[4] = -q[4];
+            g[5] = s.leg_ankle_posture[0].clamp(self.q_min[5], self.q_max[5]) - q[5];
+            g[6] = s.leg_ankle_posture[1].clamp(self.q_min[6], self.q_max[6]) - q[6];
+        }
+        if w3 > 0.0 && g.amax() > 0.0 {
+            // The nullspace of the joints not at a limit: a posture move of a blocked joint
+            // would be clipped by the bounds and leak into the pose.
+            let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
+            let d = Mat7::from_diagonal(&free);
+            let reg = d * a * d + Mat7::identity() * (mu * mu);
+            let p = match reg.cholesky() {
+                Some(c) => d * c.inverse() * d * (mu * mu),
+                None => Mat7::zeros(),
+            };
+            let pp = p.transpose() * p * (w3 * w3);
+            h += pp;
+            f -= pp * g;
+        }
+        let step = Vec7::repeat(s.max_step);
+        let lo = (self.q_min - q).sup(&-step).inf(&Vec7::zeros());
+        let hi = (self.q_max - q).inf(&step).sup(&Vec7::zeros());
+        let mut rows = [LinearRow::INACTIVE; MAX_ROWS];
+        if let (Some(torso), Some((d, t, n))) = (self.torso, ev.collision) {
+            let act = s.collision_activation_distance;
+            let margin = s.collision_margin;
+            let (pe, pw) = (self.origin(3), self.origin(5));
+            let je = self.point_jacobian(&pe, 3);
+            let jw = self.point_jacobian(&pw, 5);
+            if d < act {
+                let jc = je * (1.0 - t) + jw * t;
+                rows[0] = LinearRow { a: -(jc.transpose() * n), b: (d - margin).max(0.0) };
+            }
+            let t2: Real = if t < 0.5 { 1.0 } else { 0.0 };
+            let (d2, n2) = torso.signed_distance(&(pe + (pw - pe) * t2));
+            if d2 < act && (t2 - t).abs() > 0.2 {
+                let jc = je * (1.0 - t2) + jw * t2;
+                rows[1] = LinearRow { a: -(jc.transpose() * n2), b: (d2 - margin).max(0.0) };
+            }
+        }
+        IterationQp { h, f, lo, hi, rows }
+    }
+
+    /// The QP the first iteration from `q` towards `target` would solve (for tests and for
+    /// checking other QP backends).
+    pub fn iteration_qp(&mut self, target: &IkTarget, q: &[Real]) -> Result<IterationQp, IkError> {
+        let q = self.checked_q(q)?;
+        let goal = self.goal(target, &q)?;
+        let ev = self.evaluate(&q, &goal);
+        Ok(self.build_qp(&q, &ev, &goal))
+    }
+
+    fn goal(&self, target: &IkTarget, q: &Vec7) -> Result<Goal, IkError> {
+        let (position, orientation) = self.validate_target(target)?;
+        let posture = self.arm_posture(&position, &orientation, q[2]).unwrap_or(Vec7::repeat(NONE_POSTURE));
+        Ok(Goal { position, orientation, posture })
+    }
+
+    /// Solves for `target` (tip pose in the **limb base frame**), starting from `q_start`
+    /// (clamped into the limits) or, if `None`, from the last call's q_ref. The returned `q`
+    /// becomes the new q_ref. Errors only for malformed input.
+    pub fn solve(&mut self, target: &IkTarget, q_start: Option<&[Real]>) -> Result<IkResult, IkError> {
+        let mut q = match q_start {
+            Some(qs) => self.checked_q(qs)?,
+            None => self.q_ref,
+        };
+        let goal = self.goal(target, &q)?;
+        let s = self.settings.clone();
+        let w1 = s.position_weight;
+        let w2 = s.orientation_weight;
+        let beyond_reach = self.goal_wrist(&goal.position, &goal.orientation).norm() > self.l_upper + self.l_fore + s.position_tolerance;
+        let mut best: Option<(Real, Vec7, Eval)> = None;
+        let mut iterations = 0usize;
+        let mut qp_iterations = 0u32;
+        let mut last_step = Real::INFINITY;
+        let mut stalled = false;
+        let mut slow = 0u32;
+        let mut prev_cost = Real::INFINITY;
+        let (status, q_out, ev_out) = loop {
+            let ev = self.evaluate(&q, &goal);
+            let cost = w1 * w1 * ev.e_pos.norm_squared() + w2 * w2 * ev.e_or.norm_squared();
+            let admissible = ev.collision.is_none_or(|c| c.0 >= 0.0);
+            let better = match &best {
+                None => true,
+                Some((c, _, b)) => {
+                    let b_adm = b.collision.is_none_or(|c| c.0 >= 0.0);
+                    (admissible && !b_adm) || (admissible == b_adm && cost < *c)
+                }
+            };
+            if better {
+                best = Some((cost, q, ev));
+            }
+            let pose_ok = ev.pos_err <= s.position_tolerance && ev.or_err <= s.orientation_tolerance;
+            let posture_ok = s.posture_tolerance.is_none_or(|t| last_step <= t);
+            if pose_ok && posture_ok && admissible {
+                break (IkStatus::Converged, q, ev);
+            }
+            let (status, bq, bev) = match &best {
+                Some((_, bq, bev)) => (if beyond_reach { IkStatus::OutOfReach } else { IkStatus::IterationLimit }, *bq, *bev),
+                None => (IkStatus::IterationLimit, q, ev),
+            };
+            if stalled {
+                let st = if pose_ok { IkStatus::Converged } else { IkStatus::OutOfReach };
+                break if pose_ok { (st, q, ev) } else { (st, bq, bev) };
+            }
+            if iterations >= s.max_iterations {
+                break (status, bq, bev);
+            }
+            let qp = self.build_qp(&q, &ev, &goal);
+            let (dq, it) = match &mut self.backend {
+                Backend::Clarabel(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),
+                Backend::ActiveSet(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),
+            };
+            qp_iterations += it;
+            iterations += 1;
+            q = (q + dq).sup(&self.q_min).inf(&self.q_max);
+            last_step = dq.amax();
+            // Stalled: a vanishing step, or three iterations improving the cost by < 0.1 %.
+            slow = if cost > (1.0 - 1e-3) * prev_cost { slow + 1 } else { 0 };
+            prev_cost = cost;
+            stalled = last_step < s.stall_tolerance || slow >= 3;
+        };
+        self.q_ref = q_out;
+        Ok(IkResult {
+            status,
+            iterations,
+            qp_iterations,
+            position_error: ev_out.pos_err,
+            orientation_error: ev_out.or_err,
+            q: q_out,
+            collision_distance: ev_out.collision.map(|c| c.0),
+        })
+    }
+
+    /// As [`solve`](Self::solve), with the target in world coordinates and the limb base pose
+    /// `world_from_base` (e.g. [`SubModel::base_motion`](crate::SubModel::base_motion)`.world_from_base`).
+    pub fn solve_in_world(&mut self, world_from_base: &SpatialTransform, target_in_world: &IkTarget, q_start: Option<&[Real]>) -> Result<IkResult, IkError> {
+        if !world_from_base.is_finite() {
+            return Err(IkError::NonFinite { what: "world_from_base", index: 0 });
+        }
+        let (p, r) = self.validate_target(target_in_world)?;
+        let base_from_world = world_from_base.inverse();
+        let target = IkTarget::new(base_from_world.transform_point(&p), base_from_world.quaternion() * r);
+        self.solve(&target, q_start)
+    }
+}

@@ -1,0 +1,304 @@
+//! The bounded least-squares problem of one IK iteration as a small dense QP, behind the
+//! [`BoxQp`] trait:
+//!
+//! ```text
+//! min ½ xᵀ H x + fᵀ x   s.t.   lo ≤ x ≤ hi,   aₖᵀ x ≤ bₖ (k < MAX_ROWS)
+//! ```
+//!
+//! with x = Δq ∈ ℝ⁷, H = RᵀR, f = −Rᵀs (paper eqs. 1–3). Two backends: [`ClarabelQp`] (the
+//! reference; interior point, built once and updated in place with presolve and dropped zeros
+//! off, so the sparsity never changes) and [`ActiveSetQp`] (a dense primal active-set method,
+//! allocation-free on fixed-size matrices). Both need `lo ≤ 0 ≤ hi` and `bₖ ≥ 0` only for the
+//! active-set method's feasible start, which the IK guarantees.
+
+use crate::math::Real;
+use clarabel::algebra::CscMatrix;
+use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+use nalgebra::{SMatrix, SVector};
+use thiserror::Error;
+
+/// Number of variables (joints of a limb).
+pub const N: usize = 7;
+/// Number of extra linear inequality rows (collision constraints) a backend supports.
+pub const MAX_ROWS: usize = 2;
+
+/// A 7-vector.
+pub type Vec7 = SVector<Real, N>;
+/// A 7×7 matrix.
+pub type Mat7 = SMatrix<Real, N, N>;
+
+/// One linear inequality `aᵀ x ≤ b`. A row with `a = 0`, `b ≥ 0` is inactive.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LinearRow {
+    /// Row coefficients.
+    pub a: Vec7,
+    /// Right-hand side.
+    pub b: Real,
+}
+
+impl LinearRow {
+    /// The inactive row `0ᵀx ≤ 1`.
+    pub const INACTIVE: Self = Self { a: Vec7::from_array_storage(nalgebra::ArrayStorage([[0.0; N]; 1])), b: 1.0 };
+}
+
+/// A QP backend failed (a numerical outcome the IK reports as an error, since a strictly
+/// convex, feasible QP should never fail).
+#[derive(Debug, Clone, PartialEq, Eq, Error)]
+pub enum QpError {
+    /// The solver stopped without a solution.
+    #[error("QP solver '{solver}' failed: {status}")]
+    Failed {
+        /// Backend name.
+        solver: &'static str,
+        /// Its status.
+        status: String,
+    },
+}
+
+/// A solver of the box- and row-constrained strictly convex QP above.
+pub trait BoxQp {
+    /// Solves `min ½xᵀHx + fᵀx` s.t. `lo ≤ x ≤ hi`, `rows[k].a ᵀ x ≤ rows[k].b`. `h` must be
+    /// symmetric positive definite; only its upper triangle may be read.
+    fn solve(&mut self, h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> Result<Vec7, QpError>;
+    /// Number of inner iterations of the last solve (interior-point or active-set steps).
+    fn last_iterations(&self) -> u32;
+}
+
+/// Clarabel (interior point), built once for the fixed sparsity: P dense upper triangle
+/// (28 entries), A = [I; −I; rows] (16×7, 4 entries per column), one nonnegative cone of 16.
+pub struct ClarabelQp {
+    solver: DefaultSolver<Real>,
+    p_values: Vec<Real>,
+    a_values: Vec<Real>,
+    q_values: Vec<Real>,
+    b_values: Vec<Real>,
+    rows: [LinearRow; MAX_ROWS],
+    iterations: u32,
+}
+
+impl ClarabelQp {
+    /// Builds the solver (allocates; call once per limb).
+    pub fn new() -> Result<Self, QpError> {
+        let err = |e: String| QpError::Failed { solver: "clarabel", status: e };
+        let mut colptr = Vec::with_capacity(N + 1);
+        let mut rowval = Vec::new();
+        let mut nzval = Vec::new();
+        colptr.push(0);
+        for j in 0..N {
+            for i in 0..=j {
+                rowval.push(i);
+                nzval.push(if i == j { 1.0 } else { 0.0 });
+            }
+            colptr.push(rowval.len());
+        }
+        let p = CscMatrix::new(N, N, colptr, rowval, nzval);
+        let m = 2 * N + MAX_ROWS;
+        let mut colptr = vec![0];
+        let mut rowval = Vec::new();
+        let mut nzval = Vec::new();
+        for j in 0..N {
+            rowval.extend_from_slice(&[j, N + j, 2 * N, 2 * N + 1]);
+            nzval.extend_from_slice(&[1.0, -1.0, 0.0, 0.0]);
+            colptr.push(rowval.len());
+        }
+        let a = CscMatrix::new(m, N, colptr, rowval, nzval);
+        let b = vec![1.0; m];
+        let q = vec![0.0; N];
+        let settings = DefaultSettings::<Real> {
+            verbose: false,
+            presolve_enable: false,
+            input_sparse_dropzeros: false,
+            equilibrate_enable: false,
+            max_iter: 100,
+            ..DefaultSettings::default()
+        };
+        let cones = [NonnegativeConeT(m)];
+        let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, settings).map_err(|e| err(e.to_string()))?;
+        if !solver.is_data_update_allowed() {
+            return Err(err("in-place data updates not allowed".into()));
+        }
+        Ok(Self {
+            solver,
+            p_values: vec![0.0; 28],
+            a_values: vec![0.0; 4 * N],
+            q_values: vec![0.0; N],
+            b_values: vec![0.0; 2 * N + MAX_ROWS],
+            rows: [LinearRow::INACTIVE; MAX_ROWS],
+            iterations: 0,
+        })
+    }
+}
+
+impl BoxQp for ClarabelQp {
+    fn solve(&mut self, h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> Result<Vec7, QpError> {
+        let err = |e: String| QpError::Failed { solver: "clarabel", status: e };
+        let mut k = 0;
+        for j in 0..N {
+            for i in 0..=j {
+                self.p_values[k] = h[(i, j)];
+                k += 1;
+            }
+        }
+        self.solver.update_P(&self.p_values).map_err(|e| err(e.to_string()))?;
+        self.q_values.copy_from_slice(f.as_slice());
+        self.solver.update_q(&self.q_values).map_err(|e| err(e.to_string()))?;
+        if *rows != self.rows {
+            for j in 0..N {
+                self.a_values[4 * j] = 1.0;
+                self.a_values[4 * j + 1] = -1.0;
+                self.a_values[4 * j + 2] = rows[0].a[j];
+                self.a_values[4 * j + 3] = rows[1].a[j];
+            }
+            self.solver.update_A(&self.a_values).map_err(|e| err(e.to_string()))?;
+            self.rows = *rows;
+        }
+        for j in 0..N {
+            self.b_values[j] = hi[j];
+            self.b_values[N + j] = -lo[j];
+        }
+        for (k, r) in rows.iter().enumerate() {
+            self.b_values[2 * N + k] = r.b;
+        }
+        self.solver.update_b(&self.b_values).map_err(|e| err(e.to_string()))?;
+        self.solver.solve();
+        let sol = &self.solver.solution;
+        self.iterations = sol.iterations;
+        match sol.status {
+            SolverStatus::Solved | SolverStatus::AlmostSolved => Ok(Vec7::from_column_slice(&sol.x)),
+            s => Err(err(format!("{s:?}"))),
+        }
+    }
+    fn last_iterations(&self) -> u32 {
+        self.iterations
+    }
+}
+
+/// Dense primal active-set method (Nocedal & Wright, Algorithm 16.3) on the 14 bounds and
+/// the extra rows, started at the feasible point x = 0 (requires `lo ≤ 0 ≤ hi`, `b ≥ 0`).
+/// Each working-set step solves the padded 16×16 KKT system by LU on the stack.
+#[derive(Clone, Debug, Default)]
+pub struct ActiveSetQp {
+    iterations: u32,
+}
+
+const NC: usize = 2 * N + MAX_ROWS;
+const NK: usize = N + N; // KKT size: variables + at most N working constraints
+
+impl ActiveSetQp {
+    /// A new solver.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Constraint `c` as (a, b) of `aᵀx ≤ b`.
+    #[inline]
+    fn constraint(c: usize, lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> (Vec7, Real) {
+        if c < N {
+            (Vec7::ith(c, 1.0), hi[c])
+        } else if c < 2 * N {
+            (Vec7::ith(c - N, -1.0), -lo[c - N])
+        } else {
+            let r = &rows[c - 2 * N];
+            (r.a, r.b)
+        }
+    }
+}
+
+impl BoxQp for ActiveSetQp {
+    fn solve(&mut self, h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> Result<Vec7, QpError> {
+        let fail = |s: &str| QpError::Failed { solver: "active_set", status: s.to_string() };
+        let mut h_full = *h;
+        for j in 0..N {
+            for i in j + 1..N {
+                h_full[(i, j)] = h[(j, i)];
+            }
+        }
+        let h = h_full;
+        let mut x = Vec7::zeros();
+        // Working set: up to N constraint indices.
+        let mut work = [usize::MAX; N];
+        let mut nw = 0usize;
+        let mut active = [false; NC];
+        for c in 0..NC {
+            let (a, b) = Self::constraint(c, lo, hi, rows);
+            if a.dot(&x) > b + 1e-12 {
+                return Err(fail("infeasible start (need lo <= 0 <= hi, b >= 0)"));
+            }
+        }
+        for it in 0..200u32 {
+            // KKT: [H Aᵀ; A 0] [p; μ] = [−g; 0], padded with identity for unused slots.
+            let g = h * x + f;
+            let mut kkt = SMatrix::<Real, NK, NK>::zeros();
+            let mut rhs = SVector::<Real, NK>::zeros();
+            kkt.fixed_view_mut::<N, N>(0, 0).copy_from(&h);
+            rhs.fixed_rows_mut::<N>(0).copy_from(&(-g));
+            for s in 0..N {
+                if s < nw {
+                    let (a, _) = Self::constraint(work[s], lo, hi, rows);
+                    for j in 0..N {
+                        kkt[(N + s, j)] = a[j];
+                        kkt[(j, N + s)] = a[j];
+                    }
+                } else {
+                    kkt[(N + s, N + s)] = 1.0;
+                }
+            }
+            let sol = kkt.lu().solve(&rhs).ok_or_else(|| fail("singular KKT system"))?;
+            let p: Vec7 = sol.fixed_rows::<N>(0).into_owned();
+            let scale = 1.0 + x.amax();
+            if p.amax() <= 1e-13 * scale {
+                // Multipliers of the working constraints (Hx + f + Aᵀμ = 0, μ ≥ 0 at optimum).
+                let mut worst = None;
+                let mut worst_mu = -1e-12;
+                for s in 0..nw {
+                    let mu = sol[N + s];
+                    if mu < worst_mu {
+                        worst_mu = mu;
+                        worst = Some(s);
+                    }
+                }
+                match worst {
+                    None => {
+                        self.iterations = it + 1;
+                        return Ok(x);
+                    }
+                    Some(s) => {
+                        active[work[s]] = false;
+                        work[s] = work[nw - 1];
+                        nw -= 1;
+                    }
+                }
+            } else {
+                let mut alpha = 1.0;
+                let mut blocking = None;
+                for c in 0..NC {
+                    if active[c] {
+                        continue;
+                    }
+                    let (a, b) = Self::constraint(c, lo, hi, rows);
+                    let ap = a.dot(&p);
+                    if ap > 1e-14 {
+                        let t = ((b - a.dot(&x)) / ap).max(0.0);
+                        if t < alpha {
+                            alpha = t;
+                            blocking = Some(c);
+                        }
+                    }
+                }
+                x += p * alpha;
+                if let Some(c) = blocking {
+                    if nw == N {
+                        return Err(fail("working set overflow"));
+                    }
+                    active[c] = true;
+                    work[nw] = c;
+                    nw += 1;
+                }
+            }
+        }
+        Err(fail("iteration limit"))
+    }
+    fn last_iterations(&self) -> u32 {
+        self.iterations
+    }
+}

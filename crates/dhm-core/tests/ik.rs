@@ -1,0 +1,491 @@
+//! Tests of the limb IK (issue 3): convergence, limits, reach, nullspace posture, STM natural
+//! posture and mirroring, torso collision, continuity, QP backends against an independent
+//! projected-gradient solver, bad input, settings.
+
+use dhm_core::ik::{stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, QpBackend, TorsoPrism, Vec7};
+use dhm_core::math::{Mat3, Real, UnitQuat, Vec3};
+use dhm_core::spatial::{Inertia, SpatialTransform};
+use dhm_core::{samples, FrameId, Joint, JointKind, Model, ModelBuilder};
+use rand::{Rng, SeedableRng};
+
+/// The mirror image (y → −y) of a right-limb model: rotation axes flip their x and z
+/// components (pseudovectors), translations flip y, names r_ → l_ (CONVENTIONS.md).
+fn mirrored(model: &Model) -> Model {
+    let m = Mat3::from_diagonal(&Vec3::new(1.0, -1.0, 1.0));
+    let mv = |v: &Vec3| Vec3::new(v.x, -v.y, v.z);
+    let name = |s: &str| s.replacen("r_", "l_", 1);
+    let mx = |x: &SpatialTransform| SpatialTransform::new(m * x.rotation * m, mv(&x.translation));
+    let mut b = ModelBuilder::new(format!("{}_mirrored", model.name));
+    for body in model.bodies() {
+        let mut joint: Joint = body.joint.clone();
+        joint.name = name(&joint.name);
+        joint.parent_from_joint = mx(&joint.parent_from_joint);
+        if let JointKind::Revolute { axis } = joint.kind {
+            joint.kind = JointKind::Revolute { axis: Vec3::new(-axis.x, axis.y, -axis.z) };
+        }
+        let i = body.inertia;
+        let inertia = Inertia::new(i.mass, mv(&i.com), m * i.inertia_com * m);
+        b.add_body(name(&body.name), body.parent, joint, inertia).unwrap();
+    }
+    for f in model.frames() {
+        b.add_frame(name(&f.name), f.body, mx(&f.body_from_frame)).unwrap();
+    }
+    b.build().unwrap()
+}
+
+/// A right leg with the human's conventions: hip 3 (−y, −x, +z), knee flexion (+y), knee
+/// axial rotation (+z), ankle (−y, +x); thigh and shank 0.43 m; sole frame below the ankle.
+fn right_leg() -> Model {
+    let mut b = ModelBuilder::new("leg7");
+    let t = SpatialTransform::from_translation;
+    let z = Vec3::zeros();
+    let d = |deg: Real| deg.to_radians();
+    let j = |n: &str, p: Vec3, ax: Vec3, lo: Real, hi: Real| Joint::revolute(n, t(p), ax).with_position_limits(d(lo), d(hi));
+    let m = Inertia::new(1.0, Vec3::new(0.0, 0.0, -0.1), Mat3::identity() * 0.01);
+    let h1 = b.add_body("r_hip_1", None, j("r_hip_flex", z, -Vec3::y(), -30.0, 120.0), Inertia::zero()).unwrap();
+    let h2 = b.add_body("r_hip_2", Some(h1), j("r_hip_abd", z, -Vec3::x(), -30.0, 45.0), Inertia::zero()).unwrap();
+    let th = b.add_body("r_thigh", Some(h2), j("r_hip_rot", z, Vec3::z(), -45.0, 45.0), m).unwrap();
+    let kn = b.add_body("r_knee", Some(th), j("r_knee_flex", Vec3::new(0.0, 0.0, -0.43), Vec3::y(), 0.0, 140.0), Inertia::zero()).unwrap();
+    let sh = b.add_body("r_shank", Some(kn), j("r_knee_rot", z, Vec3::z(), -30.0, 30.0), m).unwrap();
+    let a1 = b.add_body("r_ankle_1", Some(sh), j("r_ankle_flex", Vec3::new(0.0, 0.0, -0.43), -Vec3::y(), -45.0, 25.0), Inertia::zero()).unwrap();
+    let ft = b.add_body("r_foot", Some(a1), j("r_ankle_inv", z, Vec3::x(), -25.0, 35.0), m).unwrap();
+    b.add_frame("r_sole", ft, t(Vec3::new(0.05, 0.0, -0.08))).unwrap();
+    b.build().unwrap()
+}
+
+struct Limb {
+    model: Model,
+    tip: FrameId,
+    kind: LimbKind,
+}
+
+fn limbs() -> Vec<Limb> {
+    let arm = samples::arm7();
+    let left = mirrored(&arm);
+    let leg = right_leg();
+    let left_leg = mirrored(&leg);
+    let mk = |model: Model, tip: &str, kind| {
+        let tip = model.frame_id(tip).unwrap();
+        Limb { model, tip, kind }
+    };
+    vec![
+        mk(arm, "r_grip", LimbKind::RightArm),
+        mk(left, "l_grip", LimbKind::LeftArm),
+        mk(leg, "r_sole", LimbKind::RightLeg),
+        mk(left_leg, "l_sole", LimbKind::LeftLeg),
+    ]
+}
+
+fn solver(l: &Limb, settings: IkSettings, torso: Option<TorsoPrism>) -> LimbIk {
+    LimbIk::new(&l.model, l.tip, l.kind, settings, torso).unwrap()
+}
+
+fn random_q(ik: &LimbIk, rng: &mut impl Rng, shrink: Real) -> Vec7 {
+    let (lo, hi) = ik.limits();
+    Vec7::from_fn(|i, _| {
+        let (a, b) = (lo[i], hi[i]);
+        let c = 0.5 * (a + b);
+        let h = 0.5 * (b - a) * shrink;
+        rng.random_range(c - h..c + h)
+    })
+}
+
+fn within_limits(ik: &LimbIk, q: &Vec7) -> bool {
+    let (lo, hi) = ik.limits();
+    (0..7).all(|i| q[i] >= lo[i] - 1e-12 && q[i] <= hi[i] + 1e-12)
+}
+
+fn target_at(ik: &mut LimbIk, q: &Vec7) -> IkTarget {
+    IkTarget::from_transform(&ik.forward(q).0)
+}
+
+#[test]
+fn random_reachable_targets_converge_within_limits() {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for l in limbs() {
+        let backend = if std::env::var("IK_CLARABEL").is_ok() { QpBackend::Clarabel } else { QpBackend::ActiveSet };
+        let mut ik = solver(&l, IkSettings { qp_backend: backend, ..IkSettings::default() }, None);
+        let (n, mut converged, mut max_it) = (60, 0, 0);
+        for _ in 0..n {
+            let q_true = random_q(&ik, &mut rng, 0.9);
+            let target = target_at(&mut ik, &q_true);
+            // Start from a random posture about 0.5 rad away (a new target, not a tracking step).
+            let start = (q_true + Vec7::from_fn(|_, _| rng.random_range(-0.5..0.5))).as_slice().to_vec();
+            let r = ik.solve(&target, Some(&start)).unwrap();
+            assert!(within_limits(&ik, &r.q), "{:?}: q left the limits: {:?}", l.kind, r.q);
+            if r.status == IkStatus::Converged {
+                converged += 1;
+                max_it = max_it.max(r.iterations);
+                assert!(r.position_error <= 1e-4 && r.orientation_error <= 1e-4);
+                // Independent check of the reached pose by forward kinematics.
+                let x = ik.forward(&r.q).0;
+                assert!((x.translation - target.position).norm() <= 1.0001e-4);
+            }
+        }
+        println!("{:?}: {converged}/{n} converged, max {max_it} iterations", l.kind);
+        assert!(converged >= n * 9 / 10, "{:?}: only {converged}/{n} converged", l.kind);
+        assert!(max_it <= 50);
+    }
+}
+
+#[test]
+fn out_of_reach_returns_closest_pose_and_status() {
+    for l in limbs().into_iter().take(3) {
+        let mut ik = solver(&l, IkSettings::default(), None);
+        let (lu, lf) = ik.segment_lengths();
+        let q0 = Vec7::zeros();
+        let x0 = ik.forward(&q0).0;
+        // 1.5 × the reach in front (arms) / below-front (legs), orientation as at q = 0.
+        let dir = if l.kind.is_arm() { Vec3::new(1.0, 0.0, 0.0) } else { Vec3::new(0.5, 0.0, -1.0).normalize() };
+        let target = IkTarget::new(dir * 1.5 * (lu + lf), x0.quaternion());
+        let r = ik.solve(&target, Some(&[0.3, 0.1, 0.0, 0.5, 0.0, 0.0, 0.0])).unwrap();
+        assert_eq!(r.status, IkStatus::OutOfReach, "{:?}", l.kind);
+        assert!(within_limits(&ik, &r.q));
+        // Closest pose: the limb is stretched towards the target.
+        let (x, _, wrist) = ik.forward(&r.q);
+        assert!(wrist.norm() > 0.98 * (lu + lf), "{:?}: not stretched: {}", l.kind, wrist.norm());
+        assert!(wrist.normalize().dot(&dir) > 0.98, "{:?}: wrong direction", l.kind);
+        let gap = (target.position - x.translation).norm();
+        assert!((gap - r.position_error).abs() < 1e-9);
+        assert!(gap < 1.5 * (lu + lf) - 0.9 * (lu + lf));
+    }
+}
+
+fn arm_posture_distance(q: &Vec7, nat: &Vec7) -> Real {
+    (0..4).map(|i| (q[i] - nat[i]).powi(2)).sum::<Real>().sqrt()
+}
+
+#[test]
+fn posture_row_moves_in_the_nullspace_only() {
+    let l = &limbs()[0];
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let base = IkSettings { posture_tolerance: Some(1e-7), max_iterations: 400, ..IkSettings::default() };
+    let mut with = solver(l, IkSettings { posture_weight: 0.05, ..base.clone() }, None);
+    let mut without = solver(l, IkSettings { posture_weight: 0.0, ..base }, None);
+    let mut closer = 0;
+    let n = 20;
+    for _ in 0..n {
+        let q_true = random_q(&with, &mut rng, 0.5);
+        let target = target_at(&mut with, &q_true);
+        let start = (q_true + Vec7::from_fn(|_, _| rng.random_range(-0.1..0.1))).as_slice().to_vec();
+        let a = with.solve(&target, Some(&start)).unwrap();
+        let b = without.solve(&target, Some(&start)).unwrap();
+        assert_ne!(a.status, IkStatus::OutOfReach);
+        assert_eq!(b.status, IkStatus::Converged);
+        // Same end-effector residual (both within tolerance) …
+        assert!(a.position_error <= 1e-4 && b.position_error <= 1e-4 && a.orientation_error <= 1e-4);
+        // … while the posture moved towards q_guess.
+        let nat = with.natural_posture(&target).unwrap().unwrap();
+        let (da, db) = (arm_posture_distance(&a.q, &nat), arm_posture_distance(&b.q, &nat));
+        if da < db - 1e-3 {
+            closer += 1;
+        }
+        assert!(da <= db + 1e-6, "posture further from q_guess with w3 > 0: {da} vs {db}");
+    }
+    assert!(closer >= n * 3 / 4, "posture row moved the posture closer in only {closer}/{n}");
+}
+
+#[test]
+fn stm_matches_published_sanity_check() {
+    // human.md §5.2: L_u = 30 cm, L_f = 27 cm, target R = 50 cm straight ahead.
+    let a = stm::stm_angles(stm::StmVariant::PointingInTheDark, &Vec3::new(0.0, 50.0, 0.0));
+    let deg = |x: Real| x.to_degrees();
+    assert!((deg(a.upper_elevation) - 51.0).abs() < 0.05);
+    assert!((deg(a.upper_yaw) - 13.2).abs() < 0.05);
+    assert!((deg(a.fore_elevation) - 66.4).abs() < 0.05);
+    assert!((deg(a.fore_yaw) + 10.0).abs() < 0.05);
+    let w = a.upper_arm_direction() * 30.0 + a.forearm_direction() * 27.0;
+    assert!((w.norm() - 47.8).abs() < 0.1, "{}", w.norm());
+    assert!((w.z.atan2((w.x * w.x + w.y * w.y).sqrt()).to_degrees() + 9.7).abs() < 0.1);
+    assert!((w.x.atan2(w.y).to_degrees() - 1.3).abs() < 0.1);
+}
+
+#[test]
+fn stm_joint_mapping_reproduces_elbow_and_wrist() {
+    // The analytic right-arm angles, run through the model's forward kinematics.
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings::default(), None);
+    let (lu, lf) = ik.segment_lengths();
+    for w in [Vec3::new(0.4, -0.1, -0.1), Vec3::new(0.3, 0.1, 0.05), Vec3::new(0.2, -0.25, -0.3)] {
+        let hint = stm::stm_elbow(stm::StmVariant::PointingInTheDark, &w, lu, lf, 0.6, 1.0);
+        if w.y < 0.0 {
+            assert!(hint.y < 0.0, "the STM elbow of the right arm must be lateral (−y): {hint:?}");
+        }
+        let e = stm::swivel_elbow(&w, &hint, lu, lf).unwrap();
+        let a = stm::right_arm_angles(&e, &w, lu, lf, 0.0);
+        let q = v7([a[0], a[1], a[2], a[3], 0.0, 0.0, 0.0]);
+        let (_, elbow, wrist) = ik.forward(&q);
+        assert!((elbow - e).norm() < 1e-9, "elbow {elbow:?} vs {e:?}");
+        assert!((wrist - w).norm() < 1e-9, "wrist {wrist:?} vs {w:?}");
+    }
+}
+
+/// Targets whose natural (STM) posture has the forearm and wrist at 0: their orientation is
+/// consistent with the STM swivel.
+fn natural_targets(ik: &mut LimbIk) -> Vec<(IkTarget, Vec3)> {
+    let (lu, lf) = ik.segment_lengths();
+    let mut out = Vec::new();
+    for x in [0.25, 0.35, 0.45] {
+        for y in [-0.15, 0.0, 0.1] {
+            for z in [-0.25, -0.1, 0.05] {
+                let w = Vec3::new(x, y, z);
+                let hint = stm::stm_elbow(stm::StmVariant::PointingInTheDark, &w, lu, lf, 0.6, 1.0);
+                let e = stm::swivel_elbow(&w, &hint, lu, lf).unwrap();
+                let a = stm::right_arm_angles(&e, &w, lu, lf, 0.0);
+                let q = v7([a[0], a[1], a[2], a[3], 0.0, 0.0, 0.0]);
+                if !within_limits(ik, &q) {
+                    continue;
+                }
+                out.push((target_at(ik, &q), hint));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn natural_posture_follows_stm_and_mirrors() {
+    let ls = limbs();
+    let settings = IkSettings { posture_weight: 0.05, posture_tolerance: Some(1e-6), max_iterations: 400, ..IkSettings::default() };
+    let mut right = solver(&ls[0], settings.clone(), None);
+    let mut left = solver(&ls[1], settings, None);
+    let targets = natural_targets(&mut right);
+    assert!(targets.len() >= 20, "grid too small: {}", targets.len());
+    let start = [0.6, 0.4, 0.3, 1.0, 0.0, 0.0, 0.0];
+    let (mut worst, mut worst_raw): (Real, Real) = (0.0, 0.0);
+    for (t, hint) in &targets {
+        let r = right.solve(t, Some(&start)).unwrap();
+        assert_eq!(r.status, IkStatus::Converged);
+        let (_, elbow, _) = right.forward(&r.q);
+        let stm_elbow = right.stm_elbow(t).unwrap().unwrap();
+        assert!((stm_elbow - hint).norm() < 1e-12);
+        // The STM elbow moved onto the circle of elbows that reach the wrist exactly.
+        let (lu, lf) = right.segment_lengths();
+        let wrist = right.forward(&r.q).2;
+        let on_circle = stm::swivel_elbow(&wrist, &stm_elbow, lu, lf).unwrap();
+        let d = (elbow - on_circle).norm();
+        worst = worst.max(d);
+        assert!(d < 0.02, "elbow {d} m from the STM swivel elbow");
+        let raw = (elbow - stm_elbow).norm();
+        worst_raw = worst_raw.max(raw);
+        assert!(raw < 0.10, "elbow {raw} m from the STM elbow");
+        // Mirrored target → mirrored posture: equal joint angles, mirrored elbow.
+        let mt = IkTarget { position: Vec3::new(t.position.x, -t.position.y, t.position.z), orientation: nalgebra::Quaternion::new(t.orientation.w, -t.orientation.i, t.orientation.j, -t.orientation.k) };
+        let rl = left.solve(&mt, Some(&start)).unwrap();
+        assert_eq!(rl.status, IkStatus::Converged);
+        assert!((rl.q - r.q).amax() < 2e-3, "left {:?} vs right {:?}", rl.q, r.q);
+        let (_, el, _) = left.forward(&rl.q);
+        assert!((el - Vec3::new(elbow.x, -elbow.y, elbow.z)).norm() < 2e-3);
+    }
+    println!("natural posture: {} targets, worst elbow distance to the STM swivel elbow {worst:.4} m, to the raw STM elbow {worst_raw:.4} m", targets.len());
+}
+
+/// Signed distance of a point to the box, written independently of the crate's.
+fn box_distance(b: &TorsoPrism, p: &Vec3) -> Real {
+    let d = (p - b.centre).abs() - b.half_extents;
+    let outside = d.map(|v| v.max(0.0)).norm();
+    outside + d.max().min(0.0)
+}
+
+fn forearm_distance(ik: &mut LimbIk, q: &Vec7, b: &TorsoPrism) -> Real {
+    let (_, e, w) = ik.forward(q);
+    (0..=50).map(|i| box_distance(b, &(e + (w - e) * (i as Real / 50.0)))).fold(Real::INFINITY, Real::min)
+}
+
+fn collision_sweep(with_torso: bool) -> (Real, usize) {
+    let l = &limbs()[0];
+    let torso = TorsoPrism::default_for(LimbKind::RightArm);
+    let mut ik = solver(l, IkSettings::default(), with_torso.then_some(torso));
+    let x0 = ik.forward(&v7([0.3, 0.0, 0.8, 1.2, 0.0, 0.0, 0.0])).0;
+    let mut min_d = Real::INFINITY;
+    let mut n = 0;
+    // Hand targets across the body and behind the torso, visited as a warm-started sweep.
+    for zi in 0..4 {
+        for yi in 0..8 {
+            for xi in 0..6 {
+                let p = Vec3::new(-0.25 + 0.1 * xi as Real, -0.05 + 0.06 * yi as Real, -0.45 + 0.12 * zi as Real);
+                let r = ik.solve(&IkTarget::new(p, x0.quaternion()), None).unwrap();
+                assert!(within_limits(&ik, &r.q));
+                let d = forearm_distance(&mut ik, &r.q, &torso);
+                min_d = min_d.min(d);
+                n += 1;
+            }
+        }
+    }
+    (min_d, n)
+}
+
+#[test]
+fn collision_sweep_never_enters_the_torso() {
+    let (min_d, n) = collision_sweep(true);
+    println!("collision sweep: {n} targets, minimum elbow/forearm distance to the torso {min_d:.4} m");
+    assert!(min_d >= 0.0, "elbow or forearm inside the torso prism: {min_d} m");
+    // The sweep does press against the torso.
+    assert!(min_d < 0.05, "sweep never came close to the torso ({min_d} m)");
+    // Without the prism the same sweep penetrates, so the test can fail.
+    let (free, _) = collision_sweep(false);
+    assert!(free < 0.0, "sweep without collision avoidance did not penetrate ({free} m)");
+}
+
+#[test]
+fn circle_tracking_is_continuous() {
+    // A 0.05 m circle in the frontal plane at 1 Hz, sampled at 1 kHz, warm started.
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(LimbKind::RightArm)));
+    // Centre and hand orientation from the natural (STM) posture with the wrist at 0.
+    let (lu, lf) = ik.segment_lengths();
+    let w = Vec3::new(0.35, -0.1, -0.15);
+    let e = stm::swivel_elbow(&w, &stm::stm_elbow(stm::StmVariant::PointingInTheDark, &w, lu, lf, 0.6, 1.0), lu, lf).unwrap();
+    let a = stm::right_arm_angles(&e, &w, lu, lf, 0.0);
+    let q0 = [a[0], a[1], a[2], a[3], 0.0, 0.0, 0.0];
+    let x0 = ik.forward(&v7(q0)).0;
+    let centre = x0.translation;
+    let at = |t: Real| {
+        let (s, c) = (2.0 * std::f64::consts::PI * t).sin_cos();
+        IkTarget::new(centre + Vec3::new(0.0, 0.05 * (c - 1.0), 0.05 * s), x0.quaternion())
+    };
+    let mut prev = ik.solve(&at(0.0), Some(&q0)).unwrap().q;
+    let (mut max_jump, mut max_it): (Real, usize) = (0.0, 0);
+    for k in 1..=2000 {
+        let r = ik.solve(&at(k as Real * 1e-3), None).unwrap();
+        assert_eq!(r.status, IkStatus::Converged, "step {k}: {r:?}");
+        max_jump = max_jump.max((r.q - prev).amax());
+        max_it = max_it.max(r.iterations);
+        prev = r.q;
+    }
+    println!("circle: max joint step {max_jump:.5} rad per ms, max {max_it} iterations");
+    // Hand speed 0.31 m/s; bound 5 mrad per 1 ms step (5 rad/s).
+    assert!(max_jump < 5e-3, "jump of {max_jump} rad between steps");
+}
+
+/// Projected gradient on the box, independent of both backends.
+fn projected_gradient(h: &dhm_core::ik::Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7) -> Vec7 {
+    let step = 1.0 / h.symmetric_eigenvalues().max();
+    let mut x = Vec7::zeros();
+    for _ in 0..200_000 {
+        let xn = (x - (h * x + f) * step).sup(lo).inf(hi);
+        if (xn - x).amax() < 1e-15 {
+            break;
+        }
+        x = xn;
+    }
+    x
+}
+
+#[test]
+fn clarabel_iteration_matches_projected_gradient_and_active_set() {
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings { max_step: 0.2, ..IkSettings::default() }, None);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let mut clarabel = ClarabelQp::new().unwrap();
+    let mut active = ActiveSetQp::new();
+    let mut active_bounds = 0;
+    for _ in 0..10 {
+        let q_target = random_q(&ik, &mut rng, 1.0);
+        let target = target_at(&mut ik, &q_target);
+        let start = random_q(&ik, &mut rng, 1.0);
+        let qp = ik.iteration_qp(&target, start.as_slice()).unwrap();
+        let a = clarabel.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
+        let b = projected_gradient(&qp.h, &qp.f, &qp.lo, &qp.hi);
+        let c = active.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
+        assert!((a - b).amax() < 5e-5, "clarabel {a:?} vs projected gradient {b:?}");
+        assert!((c - b).amax() < 1e-8, "active set {c:?} vs projected gradient {b:?}");
+        active_bounds += (0..7).filter(|&i| (b[i] - qp.lo[i]).abs() < 1e-9 || (b[i] - qp.hi[i]).abs() < 1e-9).count();
+    }
+    assert!(active_bounds > 5, "no bounds active: the test would not see a bound error");
+}
+
+#[test]
+fn qp_backends_agree_with_collision_rows() {
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(LimbKind::RightArm)));
+    let mut clarabel = ClarabelQp::new().unwrap();
+    let mut active = ActiveSetQp::new();
+    // Forearm near the chest, target across the body.
+    let q = [0.2, -0.3, 1.0, 1.6, 0.0, 0.0, 0.0];
+    let target = IkTarget::new(Vec3::new(0.1, 0.35, -0.3), UnitQuat::identity());
+    let qp = ik.iteration_qp(&target, &q).unwrap();
+    assert!(qp.rows[0].a.norm() > 0.0, "collision row not active");
+    let a = clarabel.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
+    let c = active.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
+    assert!((a - c).amax() < 1e-6, "{a:?} vs {c:?}");
+    for r in &qp.rows {
+        assert!(r.a.dot(&a) <= r.b + 1e-7);
+    }
+}
+
+#[test]
+fn both_backends_solve_the_same() {
+    let l = &limbs()[0];
+    let mut a = solver(l, IkSettings { qp_backend: QpBackend::Clarabel, ..IkSettings::default() }, None);
+    let mut b = solver(l, IkSettings { qp_backend: QpBackend::ActiveSet, ..IkSettings::default() }, None);
+    let target = target_at(&mut a, &v7([0.9, 0.3, 0.2, 1.0, 0.3, 0.2, -0.1]));
+    let ra = a.solve(&target, None).unwrap();
+    let rb = b.solve(&target, None).unwrap();
+    assert_eq!(ra.status, IkStatus::Converged);
+    assert_eq!(rb.status, IkStatus::Converged);
+    assert!((ra.q - rb.q).amax() < 1e-4);
+}
+
+#[test]
+fn malformed_input_is_an_error() {
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings::default(), None);
+    let good = target_at(&mut ik, &v7([0.5, 0.2, 0.0, 1.0, 0.0, 0.0, 0.0]));
+    let nan = IkTarget { position: Vec3::new(0.1, Real::NAN, 0.0), ..good };
+    let e = ik.solve(&nan, None).unwrap_err();
+    assert!(e.to_string().contains("target position at index 1"), "{e}");
+    let bad_q = IkTarget { orientation: good.orientation * 1.01, ..good };
+    let e = ik.solve(&bad_q, None).unwrap_err();
+    assert!(e.to_string().contains("quaternion has norm"), "{e}");
+    let e = ik.solve(&good, Some(&[0.0; 6])).unwrap_err();
+    assert!(e.to_string().contains("expected length 7, got 6"), "{e}");
+    let e = ik.solve(&good, Some(&[0.0, 0.0, Real::INFINITY, 0.0, 0.0, 0.0, 0.0])).unwrap_err();
+    assert!(e.to_string().contains("q_start at index 2"), "{e}");
+    let e = LimbIk::new(&l.model, FrameId(99), LimbKind::RightArm, IkSettings::default(), None).err().unwrap();
+    assert!(e.to_string().contains("frame index 99"), "{e}");
+    let e = LimbIk::new(&l.model, l.tip, LimbKind::LeftArm, IkSettings::default(), None).err().unwrap();
+    assert!(e.to_string().contains("CONVENTIONS.md"), "{e}");
+    let tree = samples::random_tree(5, 1);
+    let e = LimbIk::new(&tree, FrameId(0), LimbKind::RightArm, IkSettings::default(), None).err().unwrap();
+    assert!(e.to_string().contains("expected length 7"), "{e}");
+    let e = LimbIk::new(&l.model, l.tip, LimbKind::RightArm, IkSettings { damping: -1.0, ..IkSettings::default() }, None).err().unwrap();
+    assert!(e.to_string().contains("damping must be"), "{e}");
+    // A slightly non-unit quaternion within tolerance is accepted.
+    let ok = IkTarget { orientation: good.orientation * (1.0 + 1e-8), ..good };
+    assert!(ik.solve(&ok, None).is_ok());
+}
+
+#[test]
+fn settings_load_from_toml() {
+    let s = IkSettings::from_toml_str("position_tolerance = 5e-5\nstm_variant = \"accurate_pointing\"\nqp_backend = \"clarabel\"").unwrap();
+    assert_eq!(s.position_tolerance, 5e-5);
+    assert_eq!(s.stm_variant, stm::StmVariant::AccuratePointing);
+    assert_eq!(s.qp_backend, QpBackend::Clarabel);
+    assert_eq!(s.damping, IkSettings::default().damping);
+    let e = IkSettings::from_toml_str("posture_wieght = 1.0").unwrap_err();
+    assert!(e.to_string().contains("unknown field"), "{e}");
+    let f = IkSettings::from_data_file_str("[subject]\nmass = 80.0\n[ik]\nmax_iterations = 7\n").unwrap();
+    assert_eq!(f.max_iterations, 7);
+    let rt = IkSettings::from_toml_str(&toml::to_string(&IkSettings::default()).unwrap()).unwrap();
+    assert_eq!(rt, IkSettings::default());
+}
+
+#[test]
+fn solve_in_world_matches_base_frame() {
+    let l = &limbs()[0];
+    let mut ik = solver(l, IkSettings::default(), None);
+    let t = target_at(&mut ik, &v7([0.7, 0.3, 0.1, 1.1, 0.2, 0.1, 0.0]));
+    let world_from_base = SpatialTransform::from_quaternion(&UnitQuat::from_euler_angles(0.1, -0.2, 0.3), Vec3::new(0.2, -0.1, 1.2));
+    let tw = IkTarget::new(world_from_base.transform_point(&t.position), world_from_base.quaternion() * UnitQuat::new_normalize(t.orientation));
+    let start = [0.0; 7];
+    let a = ik.solve(&t, Some(&start)).unwrap();
+    let b = ik.solve_in_world(&world_from_base, &tw, Some(&start)).unwrap();
+    assert_eq!(a.status, IkStatus::Converged);
+    assert!((a.q - b.q).amax() < 1e-6);
+}
+
+fn v7(a: [Real; 7]) -> Vec7 {
+    Vec7::from_column_slice(&a)
+}
+
