@@ -10,7 +10,9 @@
 
 pub mod algo;
 pub mod anthropometry;
+pub mod control;
 pub mod error;
+pub mod human;
 pub mod ik;
 pub mod math;
 pub mod model;
@@ -22,3 +24,5 @@ pub use error::{DimError, ModelError, NonFiniteError};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};
 pub use anthropometry::{BodyData, HumanModel, Limb, LimbChain, Sex, Subject};
 pub use ik::{IkError, IkResult, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, TorsoPrism};
+pub use control::ControlParams;
+pub use human::{ExternalWrench, Human, HumanError, HumanOutputs, HumanState, Integrator, LimbOutputs};
