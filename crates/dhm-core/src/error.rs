@@ -94,3 +94,21 @@ pub fn check_finite<'a>(what: &'static str, x: impl IntoIterator<Item = &'a f64>
         None => Ok(()),
     }
 }
+
+/// A state that cannot enter the algorithms: wrong size or non-finite.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum StateError {
+    /// Wrong length.
+    #[error(transparent)]
+    Dim(#[from] DimError),
+    /// A NaN or infinite entry.
+    #[error("non-finite value in {what} at index {index} (joint '{joint}')")]
+    NonFinite {
+        /// "q" or "v".
+        what: &'static str,
+        /// The entry.
+        index: usize,
+        /// Its joint's name.
+        joint: String,
+    },
+}

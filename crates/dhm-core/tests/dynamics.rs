@@ -26,9 +26,13 @@ fn rand_base(rng: &mut ChaCha8Rng) -> BaseMotion {
 fn rand_fext(rng: &mut ChaCha8Rng, model: &Model) -> Vec<Force> {
     (0..model.num_bodies()).map(|_| Force::new(rand3(rng, 2.0), rand3(rng, 20.0))).collect()
 }
+fn human() -> Model {
+    dhm_core::HumanModel::builtin_male().unwrap().model
+}
 fn models() -> Vec<Model> {
     let mut v: Vec<Model> = (0..6).map(|s| samples::random_tree(3 + 5 * s as usize, s)).collect();
     v.push(samples::arm7());
+    v.push(human());
     v
 }
 
@@ -119,7 +123,7 @@ fn mass_matrix_equals_sum_of_body_jacobian_products() {
 #[test]
 fn coriolis_from_christoffel_symbols_and_gravity_from_potential() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
-    for model in [samples::random_tree(6, 11), samples::arm7()] {
+    for model in [samples::random_tree(6, 11), samples::arm7(), human()] {
         let mut data = model.make_data();
         let n = model.nv();
         let q = rand_vec(&mut rng, n, 1.5);
@@ -241,7 +245,7 @@ fn rk4_unactuated(model: &Model, data: &mut dhm_core::Data, base: &BaseMotion, q
 fn unactuated_chain_conserves_energy_and_kinetic_energy_is_quadratic_form() {
     // Bounds: relative drift of total energy over 5 s at dt = 0.5 ms (RK4). The random tree has
     // light, stiffly coupled bodies and so faster dynamics than the arm.
-    for (model, rel_bound) in [(samples::arm7(), 1e-6), (samples::random_tree(12, 3), 2e-4)] {
+    for (model, rel_bound) in [(samples::arm7(), 1e-6), (human(), 1e-3), (samples::random_tree(12, 3), 2e-4)] {
         let mut data = model.make_data();
         let base = BaseMotion::fixed(G);
         let mut rng = ChaCha8Rng::seed_from_u64(7);
@@ -261,7 +265,8 @@ fn unactuated_chain_conserves_energy_and_kinetic_energy_is_quadratic_form() {
             rk4_unactuated(&model, &mut data, &base, &mut q, &mut v, dt);
             max_drift = max_drift.max((energy(&mut data, &q, &v) - e0).abs());
         }
-        let ke_scale = e0.abs().max(1.0);
+        // Scale: the energy exchanged, not the (arbitrary) potential datum.
+        let ke_scale = e0.abs().max(algo::kinetic_energy(&model, &mut data, &base, &q, &v).unwrap()).max(1.0);
         assert!(max_drift < rel_bound * ke_scale, "{}: energy drift {max_drift:e} J of {e0} J over 5 s", model.name);
     }
 }
@@ -409,4 +414,50 @@ fn invalid_models_are_rejected_with_what_and_where() {
     assert_eq!(model.frame_id("nose").unwrap_err().to_string(), "unknown frame 'nose'");
     assert_eq!(model.dof_index("r_knee").unwrap_err().to_string(), "unknown joint 'r_knee'");
     let _ = Motion::zero();
+}
+
+#[test]
+fn non_finite_and_mis_sized_states_are_typed_errors() {
+    let model = human();
+    let n = model.nv();
+    let mut q = model.neutral();
+    let v = DVec::zeros(n);
+    assert!(model.check_state(&q, &v).is_ok());
+    q[9] = f64::NAN;
+    let e = model.check_state(&q, &v).unwrap_err().to_string();
+    assert!(e.contains("q") && e.contains("index 9") && e.contains(model.dof_joint(9).name.as_str()), "{e}");
+    let mut v2 = v.clone();
+    v2[3] = f64::INFINITY;
+    let e = model.check_state(&model.neutral(), &v2).unwrap_err().to_string();
+    assert!(e.contains("v") && e.contains("index 3"), "{e}");
+    let e = model.check_state(&DVec::zeros(3), &v).unwrap_err().to_string();
+    assert_eq!(e, format!("q: expected length {n}, got 3"));
+}
+
+/// Max |E(t) − E(0)| over `secs` of unactuated RK4 motion of the human from a seeded state.
+fn human_energy_drift(dt: Real, secs: Real) -> (Real, Real) {
+    let model = human();
+    let mut data = model.make_data();
+    let base = BaseMotion::fixed(G);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut q = rand_vec(&mut rng, model.nv(), 1.0);
+    let mut v = rand_vec(&mut rng, model.nv(), 1.0);
+    let mut energy = |q: &DVec, v: &DVec| algo::kinetic_energy(&model, &mut data, &base, q, v).unwrap() + algo::potential_energy(&model, &mut data, &base, q, &G).unwrap();
+    let e0 = energy(&q, &v);
+    let mut data2 = model.make_data();
+    let mut drift: Real = 0.0;
+    for _ in 0..(secs / dt).round() as usize {
+        rk4_unactuated(&model, &mut data2, &base, &mut q, &mut v, dt);
+        drift = drift.max((energy(&q, &v) - e0).abs());
+    }
+    (drift, e0)
+}
+
+#[test]
+fn human_energy_error_shrinks_at_fourth_order() {
+    // A wrong term in the dynamics leaves an energy error that does not vanish with dt; RK4's
+    // own error falls as dt⁴ (ratio 16 per halving; we require 8).
+    let (d1, e0) = human_energy_drift(1e-3, 2.0);
+    let (d2, _) = human_energy_drift(5e-4, 2.0);
+    assert!(d1 / d2 > 8.0, "drift {d1:e} J at 1 ms vs {d2:e} J at 0.5 ms (E0 = {e0} J)");
 }

@@ -18,7 +18,7 @@ pub use data::Data;
 pub use state::State;
 pub use subtree::SubModel;
 
-use crate::error::ModelError;
+use crate::error::{ModelError, StateError};
 use crate::math::{Real, Vec3};
 use crate::spatial::{Inertia, SpatialTransform};
 use serde::{Deserialize, Serialize};
@@ -256,6 +256,18 @@ impl Model {
             let l = self.dof_limits(i);
             0.0_f64.clamp(l.q_min, l.q_max)
         }))
+    }
+    /// Checks a state (q, v) before it enters the algorithms, which check sizes only: lengths,
+    /// and that every entry is finite (the error names the quantity, index and joint).
+    pub fn check_state(&self, q: &crate::math::DVec, v: &crate::math::DVec) -> Result<(), StateError> {
+        crate::error::check_len("q", self.nq(), q.len())?;
+        crate::error::check_len("v", self.nv(), v.len())?;
+        for (what, x) in [("q", q), ("v", v)] {
+            if let Some(index) = x.iter().position(|x| !x.is_finite()) {
+                return Err(StateError::NonFinite { what, index, joint: self.dof_joint(index).name.clone() });
+            }
+        }
+        Ok(())
     }
     /// A preallocated workspace for the algorithms.
     pub fn make_data(&self) -> Data {
