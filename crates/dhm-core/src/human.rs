@@ -263,6 +263,12 @@ impl Human {
     pub fn new(hm: HumanModel, params: ControlParams, ik_settings: IkSettings) -> Result<Self, HumanError> {
         params.validate().map_err(|(key, why)| HumanError::Param { key, why })?;
         let model = hm.model.clone();
+        for name in params.stiffness_nm_per_rad.keys().chain(params.damping_nms_per_rad.keys()) {
+            let d = model.dof_index(name)?;
+            if !hm.limbs().iter().any(|l| l.dofs.contains(&d)) {
+                return Err(HumanError::Param { key: "stiffness_nm_per_rad / damping_nms_per_rad", why: format!("joint '{name}' is not a limb joint") });
+            }
+        }
         let nv = model.nv();
         let mut data = model.make_data();
         let q0 = hm.q_seated.clone();
@@ -293,8 +299,17 @@ impl Human {
             let m_limb = algo::crba(&sub.model, &mut sub_data, &q7v).map_err(|e| HumanError::Dim { what: e.what, expected: e.expected, got: e.got })?.clone();
             let w = params.natural_frequency_rad_s;
             let inertia = V7::from_fn(|j, _| m_limb[(j, j)].max(params.min_inertia_kg_m2));
-            let kk = inertia * (w * w);
-            let dd = inertia * (2.0 * params.damping_ratio * w);
+            let mut kk = inertia * (w * w);
+            let mut dd = inertia * (2.0 * params.damping_ratio * w);
+            for (j, &d) in chain.dofs.iter().enumerate() {
+                let name = &model.dof_joint(d).name;
+                if let Some(&k) = params.stiffness_nm_per_rad.get(name) {
+                    kk[j] = k;
+                }
+                if let Some(&c) = params.damping_nms_per_rad.get(name) {
+                    dd[j] = c;
+                }
+            }
             let gains = LimbGains { k: kk, d: dd, q_p: kk * params.learning_p, q_d: dd * params.learning_d, kappa: params.kappa_s, a: params.forgetting_a, b: params.forgetting_b };
             let sub_nb = sub.model.num_bodies();
             limb_dofs.extend_from_slice(&chain.dofs);

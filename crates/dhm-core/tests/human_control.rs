@@ -221,3 +221,20 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     let e = ControlParams::from_table(&toml::from_str("reaction_tme_s = 0.1").unwrap()).unwrap_err();
     assert!(e.to_string().contains("reaction_tme_s"), "{e}");
 }
+
+#[test]
+fn the_data_file_control_table_is_the_default_and_overrides_apply() {
+    let data = BodyData::builtin_male().unwrap();
+    assert_eq!(ControlParams::from_table(&data.control).unwrap(), ControlParams::default());
+    let mut p = ControlParams::default();
+    p.stiffness_nm_per_rad.insert("r_elbow_flex".into(), 77.0);
+    let hm = HumanModel::build(&data, &Subject::default_for(&data)).unwrap();
+    let h = Human::new(hm.clone(), p.clone(), IkSettings::default()).unwrap();
+    assert_eq!(h.limb_gains(Limb::RightArm).k[3], 77.0);
+    p.stiffness_nm_per_rad.insert("lumbar_flex".into(), 1.0);
+    let err = |r: Result<Human, HumanError>| r.err().map(|e| e.to_string()).unwrap_or_default();
+    assert!(err(Human::new(hm.clone(), p.clone(), IkSettings::default())).contains("lumbar_flex"));
+    p.stiffness_nm_per_rad.clear();
+    p.damping_nms_per_rad.insert("r_elbo".into(), 1.0);
+    assert!(err(Human::new(hm, p, IkSettings::default())).contains("r_elbo"));
+}

@@ -80,3 +80,44 @@ pub fn limit_torque(tau: Real, lo: Real, hi: Real) -> (Real, Real) {
     };
     (t, util)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn gains() -> LimbGains {
+        let k = V7::from_fn(|i, _| 10.0 + i as Real);
+        let d = k * 0.2;
+        LimbGains { k, d, q_p: k * 3.0, q_d: d * 3.0, kappa: 0.1, a: 0.01, b: 5.0 }
+    }
+
+    #[test]
+    fn learning_law_settles_at_the_outer_product_over_gamma() {
+        // Constant errors: K_a → ε_track εᵀ / γ and D_a → ε_track ε̇ᵀ / γ (eqs. 9–11).
+        let g = gains();
+        let e = V7::from_fn(|i, _| 0.01 * (i as Real - 3.0));
+        let ed = V7::from_fn(|i, _| 0.02 * (1.0 - i as Real * 0.3));
+        let (mut k_a, mut d_a) = (M7::zeros(), M7::zeros());
+        for _ in 0..200_000 {
+            let t = adaptive_terms(&g, &e, &ed, &k_a, &d_a);
+            k_a += t.k_a_rate * 1e-3;
+            d_a += t.d_a_rate * 1e-3;
+        }
+        let track = e + ed * g.kappa;
+        let gamma = g.a / (1.0 + g.b * track.norm());
+        let (k_ss, d_ss) = (track * e.transpose() / gamma, track * ed.transpose() / gamma);
+        assert!((k_a - k_ss).amax() < 1e-4 * k_ss.amax(), "{}", (k_a - k_ss).amax());
+        assert!((d_a - d_ss).amax() < 1e-3 * d_ss.amax(), "{}", (d_a - d_ss).amax());
+        // The learnt stiffness acts against the error (a positive-definite part along ε).
+        let t = adaptive_terms(&g, &e, &V7::zeros(), &k_a, &d_a);
+        assert!(e.dot(&t.tau_apd) > 0.0 && e.dot(&t.tau_pd) > 0.0);
+    }
+
+    #[test]
+    fn torque_limits_are_per_direction() {
+        assert_eq!(limit_torque(120.0, -50.0, 100.0), (100.0, 1.0));
+        assert_eq!(limit_torque(-80.0, -50.0, 100.0), (-50.0, -1.0));
+        assert_eq!(limit_torque(25.0, -50.0, 100.0), (25.0, 0.25));
+        assert_eq!(limit_torque(-25.0, -50.0, 100.0), (-25.0, -0.5));
+    }
+}

@@ -59,3 +59,55 @@ pub fn normalised(y: &Vector4<Real>) -> UnitQuat {
 pub fn reference_accel(r: Real, rd: Real, q_ik: Real, omega_r: Real) -> Real {
     omega_r * omega_r * (q_ik - r) - 2.0 * omega_r * rd
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::math::Vec3;
+
+    #[test]
+    fn pt1_step_response_reaches_63_percent_after_one_time_constant() {
+        let (t_r, dt) = (0.1, 1e-4);
+        let mut y = 0.0;
+        for _ in 0..(t_r / dt) as usize {
+            y += dt * pt1_rate(y, 1.0, t_r);
+        }
+        assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-3, "{y}");
+        assert_eq!(pt1_output(0.3, 0.7, 0.0), 0.7);
+        assert_eq!(pt1_rate(0.3, 0.7, 0.0), 0.0);
+    }
+
+    #[test]
+    fn reference_filter_recovers_rate_and_acceleration_of_a_slow_reference() {
+        // q_ik = A sin(ωt), ω = 2 rad/s, ω_r = 40 rad/s: after the transient ṙ and r̈ follow
+        // the true derivatives delayed by 2/ω_r (critically damped second-order lag).
+        let (a, w, wr, dt) = (0.3, 2.0, 40.0, 1e-4);
+        let (mut r, mut rd) = (0.0, a * w);
+        let lag = 2.0 / wr;
+        let (mut err_v, mut err_a): (f64, f64) = (0.0, 0.0);
+        for k in 0..40_000 {
+            let t = k as f64 * dt;
+            let rdd = reference_accel(r, rd, a * (w * t).sin(), wr);
+            if t > 1.0 {
+                err_v = err_v.max((rd - a * w * (w * (t - lag)).cos()).abs());
+                err_a = err_a.max((rdd + a * w * w * (w * (t - lag)).sin()).abs());
+            }
+            rd += dt * rdd;
+            r += dt * rd;
+        }
+        assert!(err_v < 0.02 * a * w, "q̇_ref error {err_v}");
+        assert!(err_a < 0.03 * a * w * w, "q̈_ref error {err_a}");
+    }
+
+    #[test]
+    fn quaternion_filter_takes_the_short_way_and_stays_unit() {
+        let y = UnitQuat::from_scaled_axis(Vec3::new(0.0, 0.0, 0.1)).coords;
+        let u = -UnitQuat::from_scaled_axis(Vec3::new(0.0, 0.0, 0.2)).coords; // same rotation as +q
+        let uf = same_hemisphere(&y, &u);
+        assert!(uf.dot(&y) > 0.0);
+        let mid = normalised(&((y + uf) * 0.5));
+        assert!((mid.angle() - 0.15).abs() < 1e-3, "{}", mid.angle());
+        assert!((mid.coords.norm() - 1.0).abs() < 1e-15);
+        assert_eq!(normalised(&Vector4::zeros()), UnitQuat::identity());
+    }
+}

@@ -3,6 +3,7 @@
 
 use crate::math::Real;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// Controller parameters shared by the four limbs, with torso/neck posture gains.
 ///
@@ -46,6 +47,11 @@ pub struct ControlParams {
     pub posture_natural_frequency_rad_s: Real,
     /// Damping ratio of the torso and neck posture loops [-]. Default 1.0.
     pub posture_damping_ratio: Real,
+    /// Per-joint stiffness K [N·m/rad] by DOF name, replacing the ω²·M_jj rule for that joint
+    /// (and Q_P with it). Default: none.
+    pub stiffness_nm_per_rad: BTreeMap<String, Real>,
+    /// Per-joint damping D [N·m·s/rad] by DOF name, replacing 2ζω·M_jj (and Q_D). Default: none.
+    pub damping_nms_per_rad: BTreeMap<String, Real>,
 }
 
 impl Default for ControlParams {
@@ -64,6 +70,8 @@ impl Default for ControlParams {
             forgetting_b: 10.0,
             posture_natural_frequency_rad_s: 10.0,
             posture_damping_ratio: 1.0,
+            stiffness_nm_per_rad: BTreeMap::new(),
+            damping_nms_per_rad: BTreeMap::new(),
         }
     }
 }
@@ -81,6 +89,11 @@ impl ControlParams {
         for (k, v) in pos {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("must be finite and > 0, got {v}")));
+            }
+        }
+        for (k, v) in self.stiffness_nm_per_rad.iter().chain(&self.damping_nms_per_rad) {
+            if !(v.is_finite() && *v >= 0.0) {
+                return Err(("stiffness_nm_per_rad / damping_nms_per_rad", format!("joint '{k}': must be finite and ≥ 0, got {v}")));
             }
         }
         Ok(())
