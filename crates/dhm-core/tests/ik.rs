@@ -1,6 +1,7 @@
 //! Tests of the limb IK (issue 3): convergence, limits, reach, nullspace posture, STM natural
 //! posture and mirroring, torso collision, continuity, QP backends against an independent
 //! projected-gradient solver, bad input, settings.
+#![allow(clippy::unwrap_used)] // fixed test data
 
 use dhm_core::ik::{stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, QpBackend, TorsoPrism, Vec7};
 use dhm_core::math::{Mat3, Real, UnitQuat, Vec3};

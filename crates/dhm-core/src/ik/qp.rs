@@ -271,8 +271,8 @@ impl BoxQp for ActiveSetQp {
             } else {
                 let mut alpha = 1.0;
                 let mut blocking = None;
-                for c in 0..NC {
-                    if active[c] {
+                for (c, &is_active) in active.iter().enumerate() {
+                    if is_active {
                         continue;
                     }
                     let (a, b) = Self::constraint(c, lo, hi, rows);
