@@ -490,3 +490,34 @@ fn v7(a: [Real; 7]) -> Vec7 {
     Vec7::from_column_slice(&a)
 }
 
+
+#[test]
+fn human_limbs_reach_random_targets() {
+    use dhm_core::anthropometry::{HumanModel, Limb};
+    let human = HumanModel::builtin_male().unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
+    for chain in human.limbs() {
+        let sub = human.model.subtree(chain.root_body).unwrap();
+        let tip_name = &human.model.frames()[chain.tip_frame.0].name;
+        let tip = sub.model.frame_id(tip_name).unwrap();
+        let kind = match chain.limb {
+            Limb::RightArm => LimbKind::RightArm,
+            Limb::LeftArm => LimbKind::LeftArm,
+            Limb::RightLeg => LimbKind::RightLeg,
+            Limb::LeftLeg => LimbKind::LeftLeg,
+        };
+        let torso = kind.is_arm().then(|| TorsoPrism::default_for(kind));
+        let mut ik = LimbIk::new(&sub.model, tip, kind, IkSettings::default(), torso).unwrap();
+        let (n, mut converged) = (30, 0);
+        for _ in 0..n {
+            let q_true = random_q(&ik, &mut rng, 0.8);
+            let target = target_at(&mut ik, &q_true);
+            let start = (q_true + Vec7::from_fn(|_, _| rng.random_range(-0.3..0.3))).as_slice().to_vec();
+            let r = ik.solve(&target, Some(&start)).unwrap();
+            assert!(within_limits(&ik, &r.q));
+            converged += usize::from(r.status == IkStatus::Converged);
+        }
+        println!("human {kind:?}: {converged}/{n} converged");
+        assert!(converged >= n * 8 / 10, "{kind:?}: {converged}/{n}");
+    }
+}
