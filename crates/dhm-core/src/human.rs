@@ -276,6 +276,15 @@ impl Human {
         let m_full = algo::crba(&model, &mut data, &q0).map_err(|e| HumanError::Dim { what: e.what, expected: e.expected, got: e.got })?.clone();
         let (lo, hi) = model.torque_limits();
         let (tau_lo, tau_hi) = (lo * params.strength, hi * params.strength);
+        // The torso prism of the arms' collision avoidance, sized from the subject: the shoulder
+        // distance measured on the model, the other dimensions of `TorsoPrism::default_for`
+        // (a 50th-percentile male) scaled with stature.
+        let zero = DVec::zeros(nv);
+        algo::forward_kinematics(&model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &zero).map_err(|e| HumanError::Dim { what: e.what, expected: e.expected, got: e.got })?;
+        algo::update_frame_placements(&model, &mut data);
+        let shoulder = |n: &str| model.frame_id(n).map(|f| data.world_from_frame[f.0].translation);
+        let shoulder_distance = (shoulder("r_shoulder")? - shoulder("l_shoulder")?).norm();
+        let s = hm.subject.stature_m / 1.75;
         let mut limbs = Vec::with_capacity(4);
         let mut limb_dofs = Vec::new();
         for (k, chain) in hm.limbs().iter().enumerate() {
@@ -290,7 +299,7 @@ impl Human {
                 Limb::RightLeg => LimbKind::RightLeg,
                 Limb::LeftLeg => LimbKind::LeftLeg,
             };
-            let torso = kind.is_arm().then(|| TorsoPrism::default_for(kind));
+            let torso = kind.is_arm().then(|| TorsoPrism::for_arm(kind, shoulder_distance, 0.32 * s, 0.22 * s, 0.60 * s, 0.05 * s, -0.02 * s));
             let mut ik = LimbIk::new(&sub.model, tip_sub, kind, ik_settings.clone(), torso).map_err(|source| HumanError::Ik { limb: chain.limb, source })?;
             let q7: Vec<Real> = chain.dofs.iter().map(|&d| q0[d]).collect();
             ik.set_q_ref(&q7).map_err(|source| HumanError::Ik { limb: chain.limb, source })?;
