@@ -293,10 +293,13 @@ fn bad_subject_and_missing_file_are_errors() {
 }
 
 #[test]
-fn reserved_ik_and_control_tables_default_to_empty() {
+fn ik_and_control_tables_are_optional_and_default() {
     let d = BodyData::builtin_male().expect("builtin");
-    assert!(d.ik.is_empty() && d.control.is_empty());
-    let without = BUILTIN_MALE_TOML.replace("\n[ik]\n", "\n").replace("\n[control]\n", "\n");
-    let d = BodyData::from_toml_str(&without).expect("ik/control optional");
+    // The shipped [control] table spells out the defaults; [ik] is empty (defaults).
+    assert_eq!(dhm_core::ControlParams::from_table(&d.control).expect("control"), dhm_core::ControlParams::default());
     assert!(d.ik.is_empty());
+    let start = BUILTIN_MALE_TOML.find("\n[ik]\n").expect("has [ik]");
+    let without = &BUILTIN_MALE_TOML[..start];
+    let d = BodyData::from_toml_str(without).expect("ik/control optional");
+    assert!(d.ik.is_empty() && d.control.is_empty());
 }
