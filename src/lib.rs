@@ -6,6 +6,7 @@
 pub use dhm_core as core;
 
 pub mod cockpit;
+pub mod coupled;
 pub mod frames;
 pub mod pilot;
 pub mod record;
