@@ -120,7 +120,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             }
         };
         let run = run_condition(&scenario, cond, scene_every, &mut progress)?;
-        println!("  ({:.1} s wall, setup {:.1} s)", run.wall_s, run.setup_wall_s);
+        println!("  ({:.1} s wall, setup {:.1} s; IK solution held in {} step(s))", run.wall_s, run.setup_wall_s, run.ik_failures);
         let csv = out.join(format!("{}.csv", cond.name));
         run.recorder.write_csv_file(&csv)?;
         // MCAP: the pilot's URDF, the scenario and the version.
