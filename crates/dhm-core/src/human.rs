@@ -21,7 +21,9 @@
 //!    - each limb: PT1 rates of its base pose, twist, acceleration (gravity folded in) and of
 //!      the wrench at its tip; reference filter rates; τ_I from RNEA on the limb's own model at
 //!      (q_ref, q̇_ref, q̈_ref) with the filtered base motion and tip wrench; τ_PD, τ_aPD and
-//!      K̇_a, Ḋ_a from [`control::adaptive_terms`]; τ limited per joint and direction × strength;
+//!      K̇_a, Ḋ_a from [`crate::control::adaptive_terms`]; τ limited per joint and direction ×
+//!      strength; a saturated joint stops learning and only forgets
+//!      ([`crate::control::freeze_learning`]);
 //!    - torso and neck: PD to the seated posture plus the gravity feed-forward of RNEA on the
 //!      whole skeleton at q_ref in the PT1-filtered seat motion, torque-limited;
 //!    - ABA on the whole skeleton with τ, the seat motion and the external wrenches.
@@ -31,7 +33,7 @@
 
 use crate::algo;
 use crate::anthropometry::{HumanModel, Limb, LimbChain};
-use crate::control::{adaptive_terms, filter, limit_torque, ControlParams, LimbGains, M7, V7};
+use crate::control::{adaptive_terms, filter, freeze_learning, limit_torque, ControlParams, LimbGains, M7, V7};
 use crate::error::ModelError;
 use crate::ik::{IkError, IkResult, IkSettings, IkTarget, LimbIk, LimbKind, TorsoPrism};
 use crate::math::{DVec, Real, Vec3};
@@ -319,7 +321,7 @@ impl Human {
                     dd[j] = c;
                 }
             }
-            let gains = LimbGains { k: kk, d: dd, q_p: kk * params.learning_p, q_d: dd * params.learning_d, kappa: params.kappa_s, a: params.forgetting_a, b: params.forgetting_b };
+            let gains = LimbGains { k: kk, d: dd, q_p: kk * params.learning_p, q_d: dd * params.learning_d, kappa: params.kappa_s, a: params.forgetting_a, b: params.forgetting_b, max_ratio: params.max_adaptive_ratio };
             let sub_nb = sub.model.num_bodies();
             limb_dofs.extend_from_slice(&chain.dofs);
             limbs.push(LimbCtl {
@@ -713,23 +715,26 @@ impl Human {
             let ed = qdref - vm;
             let k_a = M7::from_row_slice(x.rows(o + B_KA, 49).as_slice());
             let d_a = M7::from_row_slice(x.rows(o + B_DA, 49).as_slice());
-            let terms = adaptive_terms(&l.gains, &e, &ed, &k_a, &d_a);
-            for r in 0..7 {
-                for c in 0..7 {
-                    xd[o + B_KA + 7 * r + c] = terms.k_a_rate[(r, c)];
-                    xd[o + B_DA + 7 * r + c] = terms.d_a_rate[(r, c)];
-                }
-            }
+            let mut terms = adaptive_terms(&l.gains, &e, &ed, &k_a, &d_a);
             for j in 0..7 {
                 let d = l.chain.dofs[j];
                 let raw = tau_i[j] + terms.tau_pd[j] + terms.tau_apd[j];
                 let (t, util) = limit_torque(raw, l.tau_lo[j], l.tau_hi[j]);
+                if t != raw {
+                    freeze_learning(&mut terms, j, &l.gains, &k_a, &d_a);
+                }
                 self.tau[d] = t;
                 if capture {
                     self.out.tau_ff[d] = tau_i[j];
                     self.out.tau_pd[d] = terms.tau_pd[j];
                     self.out.tau_apd[d] = terms.tau_apd[j];
                     self.out.utilisation[d] = util;
+                }
+            }
+            for r in 0..7 {
+                for c in 0..7 {
+                    xd[o + B_KA + 7 * r + c] = terms.k_a_rate[(r, c)];
+                    xd[o + B_DA + 7 * r + c] = terms.d_a_rate[(r, c)];
                 }
             }
             if capture {

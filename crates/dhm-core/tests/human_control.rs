@@ -151,36 +151,77 @@ fn adaptive_impedance_holds_the_hand_in_a_divergent_field_and_forgets_afterwards
     assert!(ka_off > 0.0 && ka_end < 0.5 * ka_off, "K_a should decay after the field: {ka_off} → {ka_end}");
 }
 
-fn hand_load_run(strength: Real, load_n: Real) -> (Real, Real, Real) {
+/// Peak |utilisation| per arm joint, the hand's displacement from its target at the end (after
+/// the reaction-time transient) [m], and the worst excess over a limit, under a downward hand
+/// load of `load_n` ramped in from t = 0.1 s to 1.1 s and held to 3 s.
+fn hand_load_run(strength: Real, load_n: Real) -> ([Real; 7], Real, Real) {
     let mut h = human(ControlParams { strength, ..ControlParams::default() });
     let targets = rest_targets(&mut h);
     let grip = h.model().frame_id("r_grip").unwrap();
     let dofs = arm_dofs(&h);
     let (lo, hi) = h.model().torque_limits();
-    let mut peak_util: Real = 0.0;
-    let mut peak_defl: Real = 0.0;
+    let mut util = [0.0; 7];
+    let mut defl: Real = 0.0;
     let mut worst_excess: Real = Real::NEG_INFINITY;
-    for k in 0..2000 {
-        let f = if k > 100 { load_n } else { 0.0 };
+    for k in 0..3000 {
+        // Ramped in over 1 s from t = 0.1 s, so that the reaction-time transient stays small.
+        let f = load_n * ((k as Real * DT - 0.1) / 1.0).clamp(0.0, 1.0);
         let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, -f)) }];
         let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
-        for &d in &dofs {
-            peak_util = peak_util.max(out.utilisation[d].abs());
-            peak_defl = peak_defl.max(out.deflection[d].abs());
+        defl = (out.limbs[0].tip_pose.translation - targets[0].unwrap().translation).norm();
+        for (j, &d) in dofs.iter().enumerate() {
+            util[j] = Real::max(util[j], out.utilisation[d].abs());
             worst_excess = worst_excess.max(out.tau[d] - strength * hi[d]).max(strength * lo[d] - out.tau[d]);
         }
     }
-    (peak_util, peak_defl, worst_excess)
+    (util, defl, worst_excess)
+}
+
+/// The downward hand load that needs 90 % of full strength at the most loaded arm joint to be
+/// held statically in the rest posture (RNEA with the load as an external wrench).
+fn load_for_static_utilisation(util: Real) -> Real {
+    let mut h = human(ControlParams::default());
+    rest_targets(&mut h);
+    let q = h.state().x.rows(0, h.model().nv()).into_owned();
+    let model = h.model().clone();
+    let dofs = arm_dofs(&h);
+    let grip = model.frame_id("r_grip").unwrap();
+    let mut data = model.make_data();
+    let base = BaseMotion::fixed(G);
+    let z = dhm_core::math::DVec::zeros(model.nv());
+    dhm_core::algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
+    let fr = model.frame(grip);
+    let world_from_body = data.world_from_body[fr.body.0];
+    let grip_in_world = (world_from_body * fr.body_from_frame).translation;
+    let (lo, hi) = model.torque_limits();
+    let mut max_util = |f: Real| {
+        let mut fext = vec![Force::zero(); model.num_bodies()];
+        fext[fr.body.0] = world_from_body.inv_act_force(&Force::at_point(Vec3::new(0.0, 0.0, -f), grip_in_world));
+        let tau = dhm_core::algo::rnea(&model, &mut data, &base, &q, &z, &z, Some(&fext)).unwrap();
+        dofs.iter().map(|&d| if tau[d] >= 0.0 { tau[d] / hi[d] } else { tau[d] / lo[d] }).fold(0.0, Real::max)
+    };
+    let (mut a, mut b) = (0.0, 1000.0);
+    for _ in 0..60 {
+        let m = 0.5 * (a + b);
+        if max_util(m) < util {
+            a = m;
+        } else {
+            b = m;
+        }
+    }
+    a
 }
 
 #[test]
 fn reduced_strength_saturates_under_a_load_full_strength_holds() {
-    let load = 100.0;
+    let load = load_for_static_utilisation(0.9);
     let (u_full, d_full, x_full) = hand_load_run(1.0, load);
     let (u_weak, d_weak, x_weak) = hand_load_run(0.8, load);
-    assert!(u_full < 1.0, "full strength holds: utilisation {u_full}");
-    assert!((u_weak - 1.0).abs() < 1e-12, "strength 0.8 saturates: utilisation {u_weak}");
-    assert!(d_weak > 2.0 * d_full, "deflection grows: {d_weak} vs {d_full}");
+    let max = |u: &[Real; 7]| u.iter().copied().fold(0.0, Real::max);
+    assert!(max(&u_full) < 1.0, "full strength holds: utilisation {u_full:?}");
+    assert!((max(&u_weak) - 1.0).abs() < 1e-12, "a joint saturates at strength 0.8: {u_weak:?}");
+    // With a joint at its limit the hand gives way further than at full strength.
+    assert!(d_weak > 1.5 * d_full, "hand deflection {d_weak} m vs {d_full} m");
     assert!(x_full <= 1e-12 && x_weak <= 1e-12, "limits never exceeded");
 }
 

@@ -8,6 +8,11 @@
 //! | τ_aPD = K_a ε + D_a ε̇ | adaptive PD, full 7×7 K_a, D_a (eq. 8) |
 //! | K̇_a = Q_P (ε_track εᵀ − γ K_a), Ḋ_a = Q_D (ε_track ε̇ᵀ − γ D_a) | learning and forgetting (eqs. 9, 10) |
 //! | γ = a / (1 + b ‖ε_track‖) | forgetting rate (eq. 11) |
+//! | `|K_a[i,j]| ≤ r √(K_i K_j)` | projection: an entry at its bound does not grow further |
+//!
+//! The projection and [`freeze_learning`] are ours (the paper is silent): muscles can stiffen a
+//! joint only so far by co-contraction, and without a bound a persistent error (a saturated or
+//! deflected joint) makes K_a grow as `ε_track εᵀ / γ` without limit.
 
 use crate::math::Real;
 use nalgebra::{SMatrix, SVector};
@@ -49,6 +54,9 @@ pub struct LimbGains {
     pub a: Real,
     /// b of eq. (11) [1/rad].
     pub b: Real,
+    /// Bound of the adaptive matrices relative to the PD gains: `|K_a[i,j]| ≤ r √(K_i K_j)`,
+    /// `|D_a[i,j]| ≤ r √(D_i D_j)` (parameter projection).
+    pub max_ratio: Real,
 }
 
 /// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`.
@@ -63,7 +71,33 @@ pub fn adaptive_terms(g: &LimbGains, e: &V7, ed: &V7, k_a: &M7, d_a: &M7) -> Ada
         k_a_rate.row_mut(r).scale_mut(g.q_p[r]);
         d_a_rate.row_mut(r).scale_mut(g.q_d[r]);
     }
+    // Parameter projection: an entry at its bound stops growing (forgetting still shrinks it).
+    for r in 0..7 {
+        for c in 0..7 {
+            let kb = g.max_ratio * (g.k[r] * g.k[c]).sqrt();
+            if k_a[(r, c)].abs() >= kb && k_a_rate[(r, c)] * k_a[(r, c)] > 0.0 {
+                k_a_rate[(r, c)] = 0.0;
+            }
+            let db = g.max_ratio * (g.d[r] * g.d[c]).sqrt();
+            if d_a[(r, c)].abs() >= db && d_a_rate[(r, c)] * d_a[(r, c)] > 0.0 {
+                d_a_rate[(r, c)] = 0.0;
+            }
+        }
+    }
     AdaptiveTerms { tau_pd, tau_apd, k_a_rate, d_a_rate, gamma }
+}
+
+/// Saturation-aware learning (anti-windup): for a joint whose torque is at its limit, the
+/// learning term of its rows of K̇_a and Ḋ_a is dropped and only forgetting remains,
+/// `K̇_a[j,:] = −Q_P[j] γ K_a[j,:]`. The paper is silent here; without it a saturated joint's
+/// persistent error makes K_a grow without bound (`ε_track εᵀ / γ` with γ → a/(1 + b‖ε‖)) and the
+/// limb cannot let go after the load is gone. Physiologically: stiffness beyond what the
+/// saturated muscles can deliver is not learnt.
+pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: &M7, d_a: &M7) {
+    for c in 0..7 {
+        terms.k_a_rate[(j, c)] = -g.q_p[j] * terms.gamma * k_a[(j, c)];
+        terms.d_a_rate[(j, c)] = -g.q_d[j] * terms.gamma * d_a[(j, c)];
+    }
 }
 
 /// Clamps `tau` into `[lo, hi]` and returns the utilisation τ/τ_limit: `τ/hi` for τ ≥ 0 and
@@ -88,7 +122,7 @@ mod tests {
     fn gains() -> LimbGains {
         let k = V7::from_fn(|i, _| 10.0 + i as Real);
         let d = k * 0.2;
-        LimbGains { k, d, q_p: k * 3.0, q_d: d * 3.0, kappa: 0.1, a: 0.01, b: 5.0 }
+        LimbGains { k, d, q_p: k * 3.0, q_d: d * 3.0, kappa: 0.1, a: 0.01, b: 5.0, max_ratio: 1e9 }
     }
 
     #[test]
@@ -111,6 +145,34 @@ mod tests {
         // The learnt stiffness acts against the error (a positive-definite part along ε).
         let t = adaptive_terms(&g, &e, &V7::zeros(), &k_a, &d_a);
         assert!(e.dot(&t.tau_apd) > 0.0 && e.dot(&t.tau_pd) > 0.0);
+    }
+
+    #[test]
+    fn adaptive_matrices_stop_at_their_bound() {
+        let g = LimbGains { max_ratio: 2.0, ..gains() };
+        let e = V7::repeat(0.5);
+        let mut ka = M7::zeros();
+        for _ in 0..200_000 {
+            ka += adaptive_terms(&g, &e, &V7::zeros(), &ka, &M7::zeros()).k_a_rate * 1e-3;
+        }
+        for r in 0..7 {
+            for c in 0..7 {
+                assert!(ka[(r, c)].abs() <= 2.0 * (g.k[r] * g.k[c]).sqrt() * 1.01);
+            }
+        }
+        assert!(ka[(0, 0)] > 1.9 * g.k[0], "reaches the bound: {}", ka[(0, 0)]);
+    }
+
+    #[test]
+    fn a_saturated_joint_only_forgets() {
+        let g = gains();
+        let e = V7::repeat(0.1);
+        let ka = M7::repeat(2.0);
+        let mut t = adaptive_terms(&g, &e, &V7::zeros(), &ka, &M7::zeros());
+        assert!(t.k_a_rate[(2, 0)] > 0.0, "learning while unsaturated");
+        freeze_learning(&mut t, 2, &g, &ka, &M7::zeros());
+        assert!(t.k_a_rate.row(2).iter().all(|&r| r < 0.0), "only forgetting on the saturated row");
+        assert!(t.k_a_rate[(1, 0)] > 0.0, "other rows keep learning");
     }
 
     #[test]

@@ -43,6 +43,9 @@ pub struct ControlParams {
     pub forgetting_a: Real,
     /// b of eq. (11) [1/rad]. Default 10.
     pub forgetting_b: Real,
+    /// Bound of K_a and D_a relative to K and D: `|K_a[i,j]| ≤ r √(K_i K_j)` (parameter
+    /// projection; a limit to stiffening by co-contraction) [-]. Default 3.
+    pub max_adaptive_ratio: Real,
     /// Natural frequency of the torso and neck posture loops [rad/s]. Default 10 rad/s.
     pub posture_natural_frequency_rad_s: Real,
     /// Damping ratio of the torso and neck posture loops [-]. Default 1.0.
@@ -68,6 +71,7 @@ impl Default for ControlParams {
             learning_d: 600.0,
             forgetting_a: 2e-4,
             forgetting_b: 10.0,
+            max_adaptive_ratio: 3.0,
             posture_natural_frequency_rad_s: 10.0,
             posture_damping_ratio: 1.0,
             stiffness_nm_per_rad: BTreeMap::new(),
@@ -85,7 +89,7 @@ impl ControlParams {
                 return Err((k, format!("must be finite and ≥ 0, got {v}")));
             }
         }
-        let pos = [("strength", self.strength), ("natural_frequency_rad_s", self.natural_frequency_rad_s), ("min_inertia_kg_m2", self.min_inertia_kg_m2), ("reference_filter_rad_s", self.reference_filter_rad_s), ("forgetting_a", self.forgetting_a), ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s)];
+        let pos = [("strength", self.strength), ("natural_frequency_rad_s", self.natural_frequency_rad_s), ("min_inertia_kg_m2", self.min_inertia_kg_m2), ("reference_filter_rad_s", self.reference_filter_rad_s), ("forgetting_a", self.forgetting_a), ("max_adaptive_ratio", self.max_adaptive_ratio), ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s)];
         for (k, v) in pos {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("must be finite and > 0, got {v}")));
