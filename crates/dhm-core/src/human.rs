@@ -26,7 +26,9 @@
 //!      ([`crate::control::freeze_learning`]);
 //!    - torso and neck: PD to the seated posture plus the gravity feed-forward of RNEA on the
 //!      whole skeleton at q_ref in the PT1-filtered seat motion, torque-limited;
-//!    - ABA on the whole skeleton with τ, the seat motion and the external wrenches.
+//!    - passive joint limits: beyond its range of motion a joint meets a critically damped
+//!      spring (tissues; not subject to the muscle torque limits);
+//!    - ABA on the whole skeleton with τ + τ_passive, the seat motion and the external wrenches.
 //! 3. Outputs are evaluated at the start of the step (first RK4 stage).
 //!
 //! Stepping is deterministic: the same state and inputs give bit-identical results.
@@ -176,6 +178,8 @@ pub struct HumanOutputs {
     pub tau_apd: DVec,
     /// Utilisation τ/τ_limit ∈ [−1, 1] per joint.
     pub utilisation: DVec,
+    /// Passive joint-limit torque [N·m] (non-zero only beyond the range of motion).
+    pub tau_passive: DVec,
     /// Joint accelerations [rad/s²].
     pub ddq: DVec,
     /// The four limbs, in [`Limb`] order (right arm, left arm, right leg, left leg).
@@ -224,6 +228,11 @@ pub struct Human {
     posture_d: DVec,
     tau_lo: DVec,
     tau_hi: DVec,
+    /// Position limits and passive limit stiffness and damping per DOF.
+    q_min: DVec,
+    q_max: DVec,
+    passive_k: DVec,
+    passive_d: DVec,
     params: ControlParams,
     integrator: Integrator,
     ik_every: u64,
@@ -234,6 +243,7 @@ pub struct Human {
     // scratch
     zeros: DVec,
     tau: DVec,
+    tau_total: DVec,
     q_ref_full: DVec,
     fext_full: Vec<Force>,
     k: [DVec; 4],
@@ -346,6 +356,10 @@ impl Human {
         let pw = params.posture_natural_frequency_rad_s;
         let posture_k = DVec::from_iterator(posture_dofs.len(), posture_dofs.iter().map(|&d| m_full[(d, d)] * pw * pw));
         let posture_d = DVec::from_iterator(posture_dofs.len(), posture_dofs.iter().map(|&d| m_full[(d, d)] * 2.0 * params.posture_damping_ratio * pw));
+        let (q_min, q_max) = model.position_limits();
+        let pl = params.passive_limit_frequency_rad_s;
+        let passive_k = DVec::from_fn(nv, |d, _| (m_full[(d, d)] * pl * pl).max(params.passive_limit_min_stiffness_nm_per_rad));
+        let passive_d = DVec::from_fn(nv, |d, _| 2.0 * (passive_k[d] * m_full[(d, d)].max(params.min_inertia_kg_m2)).sqrt());
         let seat_off = 2 * nv + 4 * BLOCK;
         let nx = seat_off + 12;
         let out = HumanOutputs {
@@ -359,6 +373,7 @@ impl Human {
             tau_pd: DVec::zeros(nv),
             tau_apd: DVec::zeros(nv),
             utilisation: DVec::zeros(nv),
+            tau_passive: DVec::zeros(nv),
             ddq: DVec::zeros(nv),
             limbs: vec![LimbOutputs::default(); 4],
         };
@@ -372,6 +387,10 @@ impl Human {
             posture_d,
             tau_lo,
             tau_hi,
+            q_min,
+            q_max,
+            passive_k,
+            passive_d,
             params,
             integrator: Integrator::Rk4,
             ik_every: 1,
@@ -381,6 +400,7 @@ impl Human {
             out,
             zeros: DVec::zeros(nv),
             tau: DVec::zeros(nv),
+            tau_total: DVec::zeros(nv),
             q_ref_full: q0.clone(),
             fext_full: vec![Force::zero(); nb],
             k: [DVec::zeros(nx), DVec::zeros(nx), DVec::zeros(nx), DVec::zeros(nx)],
@@ -783,8 +803,16 @@ impl Human {
                 self.out.utilisation[d] = util;
             }
         }
-        // Forward dynamics of the whole skeleton.
-        let ddq = algo::aba(model, &mut self.data, &inp.seat, &q, &v, &self.tau, Some(&self.fext_full)).map_err(dim)?;
+        // Passive joint limits (not subject to the muscle torque limits), then forward dynamics.
+        for d in 0..nv {
+            let over = if q[d] > self.q_max[d] { q[d] - self.q_max[d] } else if q[d] < self.q_min[d] { q[d] - self.q_min[d] } else { 0.0 };
+            let passive = if over != 0.0 { -self.passive_k[d] * over - self.passive_d[d] * v[d] } else { 0.0 };
+            self.tau_total[d] = self.tau[d] + passive;
+            if capture {
+                self.out.tau_passive[d] = passive;
+            }
+        }
+        let ddq = algo::aba(model, &mut self.data, &inp.seat, &q, &v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
         xd.rows_mut(nv, nv).copy_from(ddq);
         if capture {
             let out = &mut self.out;

@@ -279,3 +279,26 @@ fn the_data_file_control_table_is_the_default_and_overrides_apply() {
     p.damping_nms_per_rad.insert("r_elbo".into(), 1.0);
     assert!(err(Human::new(hm, p, IkSettings::default())).contains("r_elbo"));
 }
+
+#[test]
+fn a_joint_pushed_past_its_range_is_stopped_by_its_passive_limit() {
+    // 0.3 strength and a 150 N pull down at the hand: the arm cannot hold and is driven down,
+    // but no joint ends far beyond its range and the state stays finite.
+    let mut h = human(ControlParams { strength: 0.3, ..ControlParams::default() });
+    let targets = rest_targets(&mut h);
+    let grip = h.model().frame_id("r_grip").unwrap();
+    let (q_min, q_max) = h.model().position_limits();
+    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, -150.0)) }];
+    let mut worst: Real = 0.0;
+    let mut passive_seen = false;
+    let dofs = arm_dofs(&h);
+    for _ in 0..3000 {
+        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        for d in dofs {
+            worst = worst.max(out.q[d] - q_max[d]).max(q_min[d] - out.q[d]);
+            passive_seen |= out.tau_passive[d] != 0.0;
+        }
+    }
+    assert!(passive_seen, "the load drives a joint to its limit");
+    assert!(worst < 0.35, "overshoot beyond the range of motion {worst} rad");
+}

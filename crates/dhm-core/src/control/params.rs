@@ -28,7 +28,8 @@ pub struct ControlParams {
     /// Damping ratio ζ of the PD loop [-]. Default 1.0.
     pub damping_ratio: Real,
     /// Minimum effective inertia used to size K and D [kg·m²], so that the distal joints keep a
-    /// usable stiffness. Default 0.01 kg·m².
+    /// usable stiffness. Default 0.05 kg·m² (K ≥ 7.2 N·m/rad at 12 rad/s, within the range of
+    /// measured active wrist stiffness).
     pub min_inertia_kg_m2: Real,
     /// Natural frequency of the reference filter that yields q̇_ref and q̈_ref [rad/s].
     /// Default 40 rad/s (lag ≈ 2/ω = 50 ms on q̇_ref).
@@ -50,6 +51,12 @@ pub struct ControlParams {
     pub posture_natural_frequency_rad_s: Real,
     /// Damping ratio of the torso and neck posture loops [-]. Default 1.0.
     pub posture_damping_ratio: Real,
+    /// Passive joint limits: beyond its range of motion each joint meets a spring-damper of
+    /// natural frequency `passive_limit_frequency_rad_s` on its seated effective inertia (the
+    /// ligaments and tissues; not subject to the torque limits) [rad/s]. Default 30 rad/s.
+    pub passive_limit_frequency_rad_s: Real,
+    /// Lowest stiffness of a passive joint limit [N·m/rad]. Default 20 N·m/rad.
+    pub passive_limit_min_stiffness_nm_per_rad: Real,
     /// Per-joint stiffness K [N·m/rad] by DOF name, replacing the ω²·M_jj rule for that joint
     /// (and Q_P with it). Default: none.
     pub stiffness_nm_per_rad: BTreeMap<String, Real>,
@@ -64,7 +71,7 @@ impl Default for ControlParams {
             strength: 1.0,
             natural_frequency_rad_s: 12.0,
             damping_ratio: 1.0,
-            min_inertia_kg_m2: 0.01,
+            min_inertia_kg_m2: 0.05,
             reference_filter_rad_s: 40.0,
             kappa_s: 0.1,
             learning_p: 600.0,
@@ -74,6 +81,8 @@ impl Default for ControlParams {
             max_adaptive_ratio: 3.0,
             posture_natural_frequency_rad_s: 10.0,
             posture_damping_ratio: 1.0,
+            passive_limit_frequency_rad_s: 30.0,
+            passive_limit_min_stiffness_nm_per_rad: 20.0,
             stiffness_nm_per_rad: BTreeMap::new(),
             damping_nms_per_rad: BTreeMap::new(),
         }
@@ -89,7 +98,7 @@ impl ControlParams {
                 return Err((k, format!("must be finite and ≥ 0, got {v}")));
             }
         }
-        let pos = [("strength", self.strength), ("natural_frequency_rad_s", self.natural_frequency_rad_s), ("min_inertia_kg_m2", self.min_inertia_kg_m2), ("reference_filter_rad_s", self.reference_filter_rad_s), ("forgetting_a", self.forgetting_a), ("max_adaptive_ratio", self.max_adaptive_ratio), ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s)];
+        let pos = [("strength", self.strength), ("natural_frequency_rad_s", self.natural_frequency_rad_s), ("min_inertia_kg_m2", self.min_inertia_kg_m2), ("reference_filter_rad_s", self.reference_filter_rad_s), ("forgetting_a", self.forgetting_a), ("max_adaptive_ratio", self.max_adaptive_ratio), ("passive_limit_frequency_rad_s", self.passive_limit_frequency_rad_s), ("passive_limit_min_stiffness_nm_per_rad", self.passive_limit_min_stiffness_nm_per_rad), ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s)];
         for (k, v) in pos {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("must be finite and > 0, got {v}")));
