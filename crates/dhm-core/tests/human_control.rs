@@ -151,30 +151,29 @@ fn adaptive_impedance_holds_the_hand_in_a_divergent_field_and_forgets_afterwards
     assert!(ka_off > 0.0 && ka_end < 0.5 * ka_off, "K_a should decay after the field: {ka_off} → {ka_end}");
 }
 
-/// Peak |utilisation| per arm joint, the hand's displacement from its target at the end (after
-/// the reaction-time transient) [m], and the worst excess over a limit, under a downward hand
+/// Peak |utilisation| per arm joint, the joints' deflections at the end (after the
+/// reaction-time transient) [rad], and the worst excess over a limit, under a downward hand
 /// load of `load_n` ramped in from t = 0.1 s to 1.1 s and held to 3 s.
-fn hand_load_run(strength: Real, load_n: Real) -> ([Real; 7], Real, Real) {
+fn hand_load_run(strength: Real, load_n: Real) -> ([Real; 7], [Real; 7], Real) {
     let mut h = human(ControlParams { strength, ..ControlParams::default() });
     let targets = rest_targets(&mut h);
     let grip = h.model().frame_id("r_grip").unwrap();
     let dofs = arm_dofs(&h);
     let (lo, hi) = h.model().torque_limits();
     let mut util = [0.0; 7];
-    let mut defl: Real = 0.0;
     let mut worst_excess: Real = Real::NEG_INFINITY;
     for k in 0..3000 {
         // Ramped in over 1 s from t = 0.1 s, so that the reaction-time transient stays small.
         let f = load_n * ((k as Real * DT - 0.1) / 1.0).clamp(0.0, 1.0);
         let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, -f)) }];
         let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
-        defl = (out.limbs[0].tip_pose.translation - targets[0].unwrap().translation).norm();
         for (j, &d) in dofs.iter().enumerate() {
             util[j] = Real::max(util[j], out.utilisation[d].abs());
             worst_excess = worst_excess.max(out.tau[d] - strength * hi[d]).max(strength * lo[d] - out.tau[d]);
         }
     }
-    (util, defl, worst_excess)
+    let out = h.outputs();
+    (util, dofs.map(|d| out.deflection[d].abs()), worst_excess)
 }
 
 /// The downward hand load that needs 90 % of full strength at the most loaded arm joint to be
@@ -219,9 +218,9 @@ fn reduced_strength_saturates_under_a_load_full_strength_holds() {
     let (u_weak, d_weak, x_weak) = hand_load_run(0.8, load);
     let max = |u: &[Real; 7]| u.iter().copied().fold(0.0, Real::max);
     assert!(max(&u_full) < 1.0, "full strength holds: utilisation {u_full:?}");
-    assert!((max(&u_weak) - 1.0).abs() < 1e-12, "a joint saturates at strength 0.8: {u_weak:?}");
-    // With a joint at its limit the hand gives way further than at full strength.
-    assert!(d_weak > 1.5 * d_full, "hand deflection {d_weak} m vs {d_full} m");
+    // A joint saturates at strength 0.8, and it is deflected where full strength holds it.
+    let j = (0..7).find(|&j| (u_weak[j] - 1.0).abs() < 1e-12).expect("a joint saturates at strength 0.8");
+    assert!(d_weak[j] > 0.05 && d_weak[j] > 10.0 * d_full[j], "joint {j}: deflection {} rad vs {} rad", d_weak[j], d_full[j]);
     assert!(x_full <= 1e-12 && x_weak <= 1e-12, "limits never exceeded");
 }
 

@@ -28,8 +28,9 @@ pub struct ControlParams {
     /// Damping ratio ζ of the PD loop [-]. Default 1.0.
     pub damping_ratio: Real,
     /// Minimum effective inertia used to size K and D [kg·m²], so that the distal joints keep a
-    /// usable stiffness. Default 0.05 kg·m² (K ≥ 7.2 N·m/rad at 12 rad/s, within the range of
-    /// measured active wrist stiffness).
+    /// usable stiffness. Default 0.01 kg·m² (K ≥ 1.4 N·m/rad at 12 rad/s). Stiffer distal
+    /// joints (0.05) fight the stick grip's rotational spring in the pilot study and leave a
+    /// standing grip force of ~30 N at trim.
     pub min_inertia_kg_m2: Real,
     /// Natural frequency of the reference filter that yields q̇_ref and q̈_ref [rad/s].
     /// Default 40 rad/s (lag ≈ 2/ω = 50 ms on q̇_ref).
@@ -71,7 +72,7 @@ impl Default for ControlParams {
             strength: 1.0,
             natural_frequency_rad_s: 12.0,
             damping_ratio: 1.0,
-            min_inertia_kg_m2: 0.05,
+            min_inertia_kg_m2: 0.01,
             reference_filter_rad_s: 40.0,
             kappa_s: 0.1,
             learning_p: 600.0,
