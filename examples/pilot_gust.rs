@@ -10,10 +10,9 @@
 //! the aircraft, the stick and the pilot's segments, every CSV signal, the pilot's URDF attached,
 //! the scenario and the software version in the metadata).
 
-use dhm::coupled::{run_condition, ConditionRun};
-use dhm::record::{paper_figures, McapAttachment, McapOptions, Recorder};
+use dhm::coupled::{run_condition, write_condition_outputs, ConditionRun};
+use dhm::record::{paper_figures, Recorder};
 use dhm::scenario::Scenario;
-use std::collections::BTreeMap;
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -104,7 +103,6 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         scenario.ik_every_n_steps,
         scenario.conditions.len()
     );
-    let scenario_toml = scenario.to_toml_string()?;
     // Scene sampled at 100 Hz (or every step if the step is longer).
     let scene_every = ((0.01 / scenario.step_s).round() as usize).max(1);
     let mut runs = Vec::new();
@@ -121,27 +119,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         };
         let run = run_condition(&scenario, cond, scene_every, &mut progress)?;
         println!("  ({:.1} s wall, setup {:.1} s; IK solution held in {} step(s))", run.wall_s, run.setup_wall_s, run.ik_failures);
-        let csv = out.join(format!("{}.csv", cond.name));
-        run.recorder.write_csv_file(&csv)?;
-        // MCAP: the pilot's URDF, the scenario and the version.
-        let urdf = run.urdf.clone();
-        let mut metadata = BTreeMap::new();
-        metadata.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), scenario_toml.clone()), ("condition".to_string(), cond.name.clone())]));
-        metadata.insert(
-            "software".to_string(),
-            BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
-        );
-        let opts = McapOptions {
-            metadata,
-            attachments: vec![
-                McapAttachment { name: "pilot.urdf".into(), media_type: "application/xml".into(), data: urdf.into_bytes() },
-                McapAttachment { name: "scenario.toml".into(), media_type: "application/toml".into(), data: scenario_toml.clone().into_bytes() },
-            ],
-            signal_every_n_rows: 1,
-            scene_update_period_s: 1.0,
-        };
-        let mcap = out.join(format!("{}.mcap", cond.name));
-        run.recorder.write_mcap_file(&mcap, &opts)?;
+        write_condition_outputs(out, &scenario, &run)?;
         runs.push(run);
     }
     let pairs: Vec<(&str, &Recorder)> = runs.iter().map(|r| (r.condition.name.as_str(), &r.recorder)).collect();

@@ -698,62 +698,34 @@ pub fn run_condition(scenario: &Scenario, condition: &Condition, scene_every_n_s
         }
     }
     let wall_s = t1.elapsed().as_secs_f64();
-    let urdf = pilot_urdf(sim.human.model());
+    let urdf = dhm_core::urdf::to_urdf(sim.human.model());
     Ok(ConditionRun { condition: condition.clone(), recorder: rec, wall_s, setup_wall_s, sim_s: n as f64 * scenario.step_s, urdf, ik_failures: sim.ik_failures() })
 }
 
-/// The pilot as a URDF (links with their inertias, revolute and fixed joints with limits), root
-/// link `seat` (the pilot's base frame), for the MCAP attachment. A compact writer for the log: `dhm_core`'s own URDF
-/// module (import and export) is not yet exported by that crate; switch to it when it is.
-pub fn pilot_urdf(model: &dhm_core::Model) -> String {
-    use std::fmt::Write as _;
-    let rpy = |m: &dhm_core::math::Mat3| {
-        let r = nalgebra::Rotation3::from_matrix_unchecked(*m);
-        let (a, b, c) = r.euler_angles();
-        format!("{a:e} {b:e} {c:e}")
+/// Writes one condition's CSV (`<name>.csv`) and MCAP log (`<name>.mcap`: 3D scene, every
+/// signal, the pilot's URDF and the scenario as attachments, scenario and software version as
+/// metadata) into `dir`. Returns the two paths.
+pub fn write_condition_outputs(dir: &std::path::Path, scenario: &Scenario, run: &ConditionRun) -> Result<(std::path::PathBuf, std::path::PathBuf), CoupledError> {
+    use crate::record::{McapAttachment, McapOptions};
+    use std::collections::BTreeMap;
+    std::fs::create_dir_all(dir).map_err(|e| CoupledError::Invalid { key: "output directory".into(), why: format!("creating {}: {e}", dir.display()) })?;
+    let name = &run.condition.name;
+    let csv = dir.join(format!("{name}.csv"));
+    run.recorder.write_csv_file(&csv)?;
+    let scenario_toml = scenario.to_toml_string()?;
+    let mut metadata = BTreeMap::new();
+    metadata.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), scenario_toml.clone()), ("condition".to_string(), name.clone())]));
+    metadata.insert("software".to_string(), BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]));
+    let opts = McapOptions {
+        metadata,
+        attachments: vec![
+            McapAttachment { name: "pilot.urdf".into(), media_type: "application/xml".into(), data: run.urdf.clone().into_bytes() },
+            McapAttachment { name: "scenario.toml".into(), media_type: "application/toml".into(), data: scenario_toml.into_bytes() },
+        ],
+        signal_every_n_rows: 1,
+        scene_update_period_s: 1.0,
     };
-    let xyz = |v: &Vector3<f64>| format!("{:e} {:e} {:e}", v.x, v.y, v.z);
-    let mut s = String::new();
-    let _ = writeln!(s, "<?xml version=\"1.0\"?>\n<robot name=\"{}\">\n  <link name=\"pelvis\"/>", model.name);
-    for b in model.bodies() {
-        let i = &b.inertia;
-        let j = &i.inertia_com;
-        let _ = writeln!(
-            s,
-            "  <link name=\"{}\">\n    <inertial>\n      <origin xyz=\"{}\" rpy=\"0 0 0\"/>\n      <mass value=\"{:e}\"/>\n      <inertia ixx=\"{:e}\" ixy=\"{:e}\" ixz=\"{:e}\" iyy=\"{:e}\" iyz=\"{:e}\" izz=\"{:e}\"/>\n    </inertial>\n  </link>",
-            b.name,
-            xyz(&i.com),
-            i.mass.max(1e-9),
-            j[(0, 0)].max(1e-12),
-            j[(0, 1)],
-            j[(0, 2)],
-            j[(1, 1)].max(1e-12),
-            j[(1, 2)],
-            j[(2, 2)].max(1e-12)
-        );
-        let parent = b.parent.map_or("seat".to_string(), |p| model.bodies()[p.0].name.clone());
-        let pj = &b.joint.parent_from_joint;
-        let origin = format!("<origin xyz=\"{}\" rpy=\"{}\"/>", xyz(&pj.translation), rpy(&pj.rotation));
-        match &b.joint.kind {
-            dhm_core::JointKind::Revolute { axis } => {
-                let l = &b.joint.limits;
-                let _ = writeln!(
-                    s,
-                    "  <joint name=\"{}\" type=\"revolute\">\n    <parent link=\"{parent}\"/>\n    <child link=\"{}\"/>\n    {origin}\n    <axis xyz=\"{}\"/>\n    <limit lower=\"{:e}\" upper=\"{:e}\" effort=\"{:e}\" velocity=\"{:e}\"/>\n  </joint>",
-                    b.joint.name,
-                    b.name,
-                    xyz(axis),
-                    l.q_min,
-                    l.q_max,
-                    l.tau_max.max(-l.tau_min),
-                    if l.velocity.is_finite() { l.velocity } else { 100.0 }
-                );
-            }
-            dhm_core::JointKind::Fixed => {
-                let _ = writeln!(s, "  <joint name=\"{}\" type=\"fixed\">\n    <parent link=\"{parent}\"/>\n    <child link=\"{}\"/>\n    {origin}\n  </joint>", b.joint.name, b.name);
-            }
-        }
-    }
-    s.push_str("</robot>\n");
-    s
+    let mcap = dir.join(format!("{name}.mcap"));
+    run.recorder.write_mcap_file(&mcap, &opts)?;
+    Ok((csv, mcap))
 }

@@ -14,8 +14,13 @@ fn scenario(duration_s: f64, overrides: &str) -> Scenario {
 }
 
 fn run_all(s: &Scenario) -> Vec<ConditionRun> {
+    run_all_with_scene(s, 0)
+}
+
+/// Runs every condition (in parallel), recording the 3D scene every `scene_every` steps (0: none).
+fn run_all_with_scene(s: &Scenario, scene_every: usize) -> Vec<ConditionRun> {
     std::thread::scope(|sc| {
-        let hs: Vec<_> = s.conditions.iter().map(|c| sc.spawn(move || run_condition(s, c, 0, &mut |_, _| {}).expect("condition runs"))).collect();
+        let hs: Vec<_> = s.conditions.iter().map(|c| sc.spawn(move || run_condition(s, c, scene_every, &mut |_, _| {}).expect("condition runs"))).collect();
         hs.into_iter().map(|h| h.join().expect("thread")).collect()
     })
 }
@@ -210,4 +215,42 @@ fn a_malformed_scenario_is_an_error_naming_the_key() {
     let s = scenario(5.0, "learning_q = 1.0");
     let e = CoupledSim::new(&s, &s.conditions[0]).err().expect("unknown override");
     assert!(e.to_string().contains("learning_q"), "{e}");
+}
+
+/// Where the test writes its logs; `scripts/test-all.sh` reads the MCAPs back with Python's
+/// independent `mcap` reader (tests/check_mcap.py).
+const TEST_OUT: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/target/test-out/pilot_gust");
+
+#[test]
+fn the_logs_and_figures_of_every_condition_are_written_and_read_back() {
+    let s = scenario(5.0, "");
+    let runs = run_all_with_scene(&s, 10);
+    let dir = std::path::Path::new(TEST_OUT);
+    let _ = std::fs::remove_dir_all(dir);
+    for run in &runs {
+        let (csv, mcap_path) = dhm::coupled::write_condition_outputs(dir, &s, run).expect("outputs");
+        let text = std::fs::read_to_string(&csv).expect("csv");
+        assert_eq!(text.lines().count(), 1 + 5000, "header + one row per step");
+        assert!(text.lines().next().unwrap().starts_with("time_s,stick_aileron_rad,stick_aileron_ref_rad"));
+        // Read back with the mcap crate: channels, schemas and counts (the Python check repeats
+        // this with an independent reader).
+        let bytes = std::fs::read(&mcap_path).expect("mcap");
+        let summary = mcap::Summary::read(&bytes).expect("summary").expect("has a summary");
+        let topics: std::collections::BTreeMap<_, _> = summary.channels.values().map(|c| (c.topic.clone(), c.schema.as_ref().map(|s| s.name.clone()))).collect();
+        assert_eq!(topics.get("/signals"), Some(&Some("dhm.Signals".to_string())), "{topics:?}");
+        assert_eq!(topics.get("/tf"), Some(&Some("foxglove.FrameTransforms".to_string())));
+        assert_eq!(topics.get("/scene"), Some(&Some("foxglove.SceneUpdate".to_string())));
+        let stats = summary.stats.expect("statistics");
+        let signals_id = summary.channels.values().find(|c| c.topic == "/signals").unwrap().id;
+        assert_eq!(stats.channel_message_counts[&signals_id], 5000);
+        let tf_id = summary.channels.values().find(|c| c.topic == "/tf").unwrap().id;
+        assert_eq!(stats.channel_message_counts[&tf_id], 500, "the scene at 100 Hz");
+        assert_eq!(summary.attachment_indexes.len(), 2, "pilot.urdf and scenario.toml");
+    }
+    let pairs: Vec<(&str, &dhm::record::Recorder)> = runs.iter().map(|r| (r.condition.name.as_str(), &r.recorder)).collect();
+    let figs = dhm::record::paper_figures(dir, &pairs, 0).expect("figures");
+    assert_eq!(figs.len(), 4);
+    for f in figs {
+        assert!(std::fs::metadata(&f).expect("figure").len() > 5_000, "{}", f.display());
+    }
 }
