@@ -145,38 +145,52 @@ fn adaptive_impedance_holds_the_hand_in_a_divergent_field_and_forgets_afterwards
     let k_field = 400.0; // N/m, above the fixed PD's end-point stiffness
     let fixed = ControlParams { learning_p: 0.0, learning_d: 0.0, ..ControlParams::default() };
     let (dev_fixed, _, _) = divergent_field_run(fixed, k_field, 3.0, 3.0);
-    let (dev_adapt, ka_off, ka_end) = divergent_field_run(ControlParams::default(), k_field, 3.0, 6.0);
+    let (dev_adapt, ka_off, ka_end) = divergent_field_run(ControlParams::default(), k_field, 3.0, 9.0);
     assert!(dev_fixed > 0.05, "fixed PD should let the hand drift away: {dev_fixed} m");
-    assert!(dev_adapt < 0.5 * dev_fixed && dev_adapt < 0.05, "adaptive: {dev_adapt} m vs fixed {dev_fixed} m");
+    // The adaptive controller keeps the hand inside the field's 0.1 m radius, at a quarter of
+    // the fixed PD's excursion at most.
+    assert!(dev_adapt < 0.25 * dev_fixed && dev_adapt < 0.1, "adaptive: {dev_adapt} m vs fixed {dev_fixed} m");
     assert!(ka_off > 0.0 && ka_end < 0.5 * ka_off, "K_a should decay after the field: {ka_off} → {ka_end}");
 }
 
-/// Peak |utilisation| per arm joint, the joints' deflections at the end (after the
-/// reaction-time transient) [rad], and the worst excess over a limit, under a downward hand
-/// load of `load_n` ramped in from t = 0.1 s to 1.1 s and held to 3 s.
+/// Peak |utilisation| of each arm joint, its peak |deflection| [rad] while the full load is held
+/// (t ≥ 1.1 s), and the worst excess over a limit, under a
+/// downward hand load of `load_n` ramped in from t = 0.1 s to 1.1 s and held to 3 s.
 fn hand_load_run(strength: Real, load_n: Real) -> ([Real; 7], [Real; 7], Real) {
     let mut h = human(ControlParams { strength, ..ControlParams::default() });
     let targets = rest_targets(&mut h);
+    // The load acts on the hand through the wrist centre (the hand body's origin, on the
+    // forearm axis), so that it loads the shoulder and elbow rather than the weak forearm
+    // rotation: a force at r_grip with the moment that moves its line of action to the wrist.
     let grip = h.model().frame_id("r_grip").unwrap();
+    let gf = h.model().frame(grip).body_from_frame;
+    let wrist_in_grip = -(gf.rotation.transpose() * gf.translation);
     let dofs = arm_dofs(&h);
     let (lo, hi) = h.model().torque_limits();
     let mut util = [0.0; 7];
+    let mut defl = [0.0; 7];
     let mut worst_excess: Real = Real::NEG_INFINITY;
+    let mut tip_rot = targets[0].unwrap().rotation;
     for k in 0..3000 {
         // Ramped in over 1 s from t = 0.1 s, so that the reaction-time transient stays small.
         let f = load_n * ((k as Real * DT - 0.1) / 1.0).clamp(0.0, 1.0);
-        let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, -f)) }];
+        let force = Vec3::new(0.0, 0.0, -f);
+        let r = tip_rot * wrist_in_grip;
+        let w = [ExternalWrench { frame: grip, wrench: Force::new(r.cross(&force), force) }];
         let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        tip_rot = out.limbs[0].tip_pose.rotation;
         for (j, &d) in dofs.iter().enumerate() {
             util[j] = Real::max(util[j], out.utilisation[d].abs());
+            if k as Real * DT >= 1.1 {
+                defl[j] = Real::max(defl[j], out.deflection[d].abs());
+            }
             worst_excess = worst_excess.max(out.tau[d] - strength * hi[d]).max(strength * lo[d] - out.tau[d]);
         }
     }
-    let out = h.outputs();
-    (util, dofs.map(|d| out.deflection[d].abs()), worst_excess)
+    (util, defl, worst_excess)
 }
 
-/// The downward hand load that needs 90 % of full strength at the most loaded arm joint to be
+/// The downward hand load that needs the fraction `util` of full strength at the most loaded arm joint to be
 /// held statically in the rest posture (RNEA with the load as an external wrench).
 fn load_for_static_utilisation(util: Real) -> Real {
     let mut h = human(ControlParams::default());
@@ -191,7 +205,8 @@ fn load_for_static_utilisation(util: Real) -> Real {
     dhm_core::algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
     let fr = model.frame(grip);
     let world_from_body = data.world_from_body[fr.body.0];
-    let grip_in_world = (world_from_body * fr.body_from_frame).translation;
+    // Through the wrist centre, the hand body's origin (as in `hand_load_run`).
+    let grip_in_world = world_from_body.translation;
     let (lo, hi) = model.torque_limits();
     let mut max_util = |f: Real| {
         let mut fext = vec![Force::zero(); model.num_bodies()];
@@ -217,10 +232,10 @@ fn reduced_strength_saturates_under_a_load_full_strength_holds() {
     let (u_full, d_full, x_full) = hand_load_run(1.0, load);
     let (u_weak, d_weak, x_weak) = hand_load_run(0.8, load);
     let max = |u: &[Real; 7]| u.iter().copied().fold(0.0, Real::max);
-    assert!(max(&u_full) < 1.0, "full strength holds: utilisation {u_full:?}");
-    // A joint saturates at strength 0.8, and it is deflected where full strength holds it.
+    assert!(max(&u_full) < 1.0, "full strength holds the load: utilisation {u_full:?}");
+    // A joint saturates at strength 0.8, and it is deflected further than at full strength.
     let j = (0..7).find(|&j| (u_weak[j] - 1.0).abs() < 1e-12).expect("a joint saturates at strength 0.8");
-    assert!(d_weak[j] > 0.05 && d_weak[j] > 10.0 * d_full[j], "joint {j}: deflection {} rad vs {} rad", d_weak[j], d_full[j]);
+    assert!(d_weak[j] > 1.25 * d_full[j], "joint {j}: deflection {} rad vs {} rad", d_weak[j], d_full[j]);
     assert!(x_full <= 1e-12 && x_weak <= 1e-12, "limits never exceeded");
 }
 

@@ -37,9 +37,9 @@ pub struct ControlParams {
     pub reference_filter_rad_s: Real,
     /// κ of eq. (7a): ε_track = ε + κ ε̇ [s]. Default 0.1 s.
     pub kappa_s: Real,
-    /// Q_P = learning_p · K (eq. 9) [1/(rad²·s)]. Default 600.
+    /// Q_P = learning_p · K (eq. 9) [1/(rad²·s)]. Default 60.
     pub learning_p: Real,
-    /// Q_D = learning_d · D (eq. 10) [1/(rad²)]. Default 600.
+    /// Q_D = learning_d · D (eq. 10) [1/(rad²)]. Default 60.
     pub learning_d: Real,
     /// a of the forgetting rate γ = a / (1 + b ‖ε_track‖) (eq. 11) [rad²·rad/(N·m)]. Default 2e-4.
     pub forgetting_a: Real,
@@ -75,8 +75,8 @@ impl Default for ControlParams {
             min_inertia_kg_m2: 0.01,
             reference_filter_rad_s: 40.0,
             kappa_s: 0.1,
-            learning_p: 600.0,
-            learning_d: 600.0,
+            learning_p: 60.0,
+            learning_d: 60.0,
             forgetting_a: 2e-4,
             forgetting_b: 10.0,
             max_adaptive_ratio: 3.0,
