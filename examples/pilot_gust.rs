@@ -123,7 +123,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         runs.push(run);
     }
     let pairs: Vec<(&str, &Recorder)> = runs.iter().map(|r| (r.condition.name.as_str(), &r.recorder)).collect();
-    let figs = paper_figures(out, &pairs, 0)?;
+    // Fig. 8 shows the joints of the reduced-strength condition, as in the paper (else the first).
+    let detail = runs.iter().position(|r| r.condition.strength_factor < 1.0).unwrap_or(0);
+    let figs = paper_figures(out, &pairs, detail)?;
 
     println!();
     println!(
