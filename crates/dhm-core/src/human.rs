@@ -536,8 +536,15 @@ impl Human {
         }
         for (k, t) in targets.iter().enumerate() {
             if let Some(t) = t {
-                if !t.is_finite() {
-                    return Err(HumanError::NonFinite { what: format!("target of {:?}", self.limbs[k].chain.limb), index: 0 });
+                let limb = self.limbs[k].chain.limb;
+                if let Some(index) = t.rotation.iter().chain(t.translation.iter()).position(|x| !x.is_finite()) {
+                    // Entries 0..9: the rotation, column-major; 9..12: the translation.
+                    return Err(HumanError::NonFinite { what: format!("target of {limb:?} (rotation column-major, then translation)"), index });
+                }
+                let r = &t.rotation;
+                let err = (r.transpose() * r - crate::math::Mat3::identity()).amax();
+                if err > 1e-6 || r.determinant() < 0.0 {
+                    return Err(HumanError::Param { key: "target", why: format!("the rotation of {limb:?}'s target is not a proper rotation (|RᵀR − I| = {err:e})") });
                 }
             }
         }

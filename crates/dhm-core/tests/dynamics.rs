@@ -180,7 +180,7 @@ fn frame_jacobians_match_finite_differences_in_all_reference_frames() {
         let n = model.nv();
         let q = rand_vec(&mut rng, n, 2.0);
         let h = 1e-6;
-        for (fi, _) in model.frames().iter().enumerate().step_by(2) {
+        for (fi, _) in model.frames().iter().enumerate() {
             let fid = dhm_core::FrameId(fi);
             let pose = |data: &mut dhm_core::Data, q: &DVec| {
                 algo::forward_kinematics(&model, data, &base, q).unwrap();
@@ -460,4 +460,66 @@ fn human_energy_error_shrinks_at_fourth_order() {
     let (d1, e0) = human_energy_drift(1e-3, 2.0);
     let (d2, _) = human_energy_drift(5e-4, 2.0);
     assert!(d1 / d2 > 8.0, "drift {d1:e} J at 1 ms vs {d2:e} J at 0.5 ms (E0 = {e0} J)");
+}
+
+#[test]
+fn body_accelerations_are_the_time_derivatives_of_the_body_twists() {
+    // Featherstone's spatial acceleration in body coordinates is the time derivative of the body
+    // twist's components; with the base at rest and no gravity the base adds nothing.
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for model in [samples::arm7(), human()] {
+        let n = model.nv();
+        let base = BaseMotion::fixed(Vec3::zeros());
+        let (q, v, a) = (rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 2.0));
+        let h = 1e-6;
+        let twist = |data: &mut dhm_core::Data, t: Real| {
+            let qt = &q + &v * t + &a * (0.5 * t * t);
+            let vt = &v + &a * t;
+            algo::forward_kinematics_vel(&model, data, &base, &qt, &vt).unwrap();
+            data.v.clone()
+        };
+        let mut data = model.make_data();
+        let (vp, vm) = (twist(&mut data, h), twist(&mut data, -h));
+        algo::forward_kinematics_acc(&model, &mut data, &base, &q, &v, &a).unwrap();
+        for i in 0..model.num_bodies() {
+            let fd = (vp[i].to_vec6() - vm[i].to_vec6()) / (2.0 * h);
+            let err = (data.a[i].to_vec6() - fd).amax();
+            assert!(err < 1e-5 * (1.0 + fd.amax()), "{} body {i}: |a − dv/dt| = {err:e}", model.name);
+            if let Some(f) = model.frames().iter().position(|f| f.body.0 == i) {
+                // The frame acceleration is the body's, moved to the frame.
+                let fa = algo::frame_acceleration(&model, &data, dhm_core::FrameId(f)).to_vec6();
+                let fr = model.frame(dhm_core::FrameId(f));
+                let expect = fr.body_from_frame.inv_act_motion(&data.a[i]).to_vec6();
+                assert!((fa - expect).amax() < 1e-12);
+            }
+        }
+    }
+}
+
+#[test]
+fn the_humans_arm_alone_with_its_shoulder_as_base_gives_the_full_models_arm_torques() {
+    let hm = dhm_core::HumanModel::builtin_male().unwrap();
+    let model = &hm.model;
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let n = model.nv();
+    let (q, v, a) = (&hm.q_seated + rand_vec(&mut rng, n, 0.3), rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 2.0));
+    let base = rand_base(&mut rng);
+    let fext = rand_fext(&mut rng, model);
+    let mut data = model.make_data();
+    let tau = algo::rnea(model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
+    algo::forward_kinematics_acc(model, &mut data, &base, &q, &v, &a).unwrap();
+    for limb in hm.limbs() {
+        let sub = model.subtree(limb.root_body).unwrap();
+        assert_eq!(sub.dof_map, limb.dofs.to_vec());
+        let sub_base = sub.base_motion(&base, &data);
+        let (mut qs, mut vs, mut as_) = (DVec::zeros(7), DVec::zeros(7), DVec::zeros(7));
+        sub.gather(&q, &mut qs);
+        sub.gather(&v, &mut vs);
+        sub.gather(&a, &mut as_);
+        let fs: Vec<Force> = sub.body_map.iter().map(|b| fext[b.0]).collect();
+        let mut sd = sub.model.make_data();
+        let ts = algo::rnea(&sub.model, &mut sd, &sub_base, &qs, &vs, &as_, Some(&fs)).unwrap().clone();
+        let tf = DVec::from_iterator(7, limb.dofs.iter().map(|&d| tau[d]));
+        assert!((&ts - &tf).amax() < 1e-10 * (1.0 + tf.amax()), "{:?}: {ts} vs {tf}", limb.limb);
+    }
 }

@@ -108,14 +108,14 @@ fn deflection_after_a_seat_step_grows_with_reaction_time() {
 }
 
 /// Divergent field: F = k (p − p_ref) at the grip, for `field_s` seconds, then off.
-fn divergent_field_run(params: ControlParams, k_field: Real, field_s: Real, total_s: Real) -> (Real, Real, Real) {
+fn divergent_field_run(params: ControlParams, k_field: Real, field_s: Real, total_s: Real) -> (Real, (Real, Real), (Real, Real)) {
     let mut h = human(params);
     let targets = rest_targets(&mut h);
     let grip = h.model().frame_id("r_grip").unwrap();
     let p_ref = targets[0].unwrap().translation;
     let mut max_dev_field: Real = 0.0;
-    let mut ka_at_off = 0.0;
-    let mut ka_end = 0.0;
+    let mut ka_at_off = (0.0, 0.0);
+    let mut ka_end = (0.0, 0.0);
     let mut p = p_ref;
     let n = (total_s / DT) as usize;
     for k in 0..n {
@@ -130,7 +130,7 @@ fn divergent_field_run(params: ControlParams, k_field: Real, field_s: Real, tota
         let w = if on { vec![ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), dev * k_field) }] } else { vec![] };
         let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
         p = out.limbs[0].tip_pose.translation;
-        let ka = out.limbs[0].k_a.norm();
+        let ka = (out.limbs[0].k_a.norm(), out.limbs[0].d_a.norm());
         if on {
             max_dev_field = max_dev_field.max((p - p_ref).norm());
             ka_at_off = ka;
@@ -150,7 +150,9 @@ fn adaptive_impedance_holds_the_hand_in_a_divergent_field_and_forgets_afterwards
     // The adaptive controller keeps the hand inside the field's 0.1 m radius, at a quarter of
     // the fixed PD's excursion at most.
     assert!(dev_adapt < 0.25 * dev_fixed && dev_adapt < 0.1, "adaptive: {dev_adapt} m vs fixed {dev_fixed} m");
-    assert!(ka_off > 0.0 && ka_end < 0.5 * ka_off, "K_a should decay after the field: {ka_off} → {ka_end}");
+    assert!(ka_off.0 > 0.0 && ka_end.0 < 0.5 * ka_off.0, "K_a should decay after the field: {} → {}", ka_off.0, ka_end.0);
+    // D_a forgets more slowly: Q_D ∝ D = (2ζ/ω) K, a sixth of Q_P at the default gains.
+    assert!(ka_off.1 > 0.0 && ka_end.1 < 0.8 * ka_off.1, "D_a should decay after the field: {} → {}", ka_off.1, ka_end.1);
 }
 
 /// Peak |utilisation| of each arm joint, its peak |deflection| [rad] while the full load is held
@@ -248,15 +250,18 @@ fn restored_state_reproduces_the_run_bit_for_bit() {
         h.step(DT, &seat, &targets, &[]).unwrap();
     }
     let saved = serde_json::to_string(h.state()).unwrap();
+    let bits = |h: &Human| h.state().x.iter().chain(h.state().q_ik.iter()).map(|x| x.to_bits()).collect::<Vec<_>>();
     let mut a = Vec::new();
     for _ in 0..200 {
-        a.push(h.step(DT, &seat, &targets, &[]).unwrap().q.clone());
+        let tau = h.step(DT, &seat, &targets, &[]).unwrap().tau.clone();
+        a.push((bits(&h), tau));
     }
     let mut h2 = human(ControlParams::default());
     h2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
-    for qa in &a {
-        let qb = &h2.step(DT, &seat, &targets, &[]).unwrap().q;
-        assert!(qa.iter().zip(qb.iter()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    for (k, (state_a, tau_a)) in a.iter().enumerate() {
+        let tau_b = h2.step(DT, &seat, &targets, &[]).unwrap().tau.clone();
+        assert!(tau_a.iter().zip(tau_b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "τ differs at step {k}");
+        assert!(*state_a == bits(&h2), "the whole state (q, v, filters, K_a, D_a, q_ik) differs at step {k}");
     }
 }
 
@@ -271,6 +276,17 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::new(f64::INFINITY, 0.0, 0.0), Vec3::zeros()) }];
     let e = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &w).unwrap_err();
     assert!(e.to_string().contains("external wrench"), "{e}");
+    let mut t = [None; 4];
+    t[0] = Some(SpatialTransform { translation: Vec3::new(0.3, f64::NAN, 0.0), ..SpatialTransform::identity() });
+    let e = h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap_err();
+    assert!(e.to_string().contains("target of RightArm") && e.to_string().contains("index 10"), "{e}");
+    t[0] = Some(SpatialTransform::new(dhm_core::math::Mat3::identity() * 2.0, Vec3::new(0.3, 0.0, 0.0)));
+    let e = h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap_err();
+    assert!(e.to_string().contains("not a proper rotation"), "{e}");
+    let mut bad = h.state().clone();
+    bad.x[40] = f64::NAN;
+    let e = h.set_state(bad).unwrap_err();
+    assert!(e.to_string().contains("v[") && e.to_string().contains("index 40"), "{e}");
     let e = ControlParams::from_table(&toml::from_str("reaction_time_s = -1.0").unwrap()).unwrap_err();
     assert!(e.to_string().contains("reaction_time_s"), "{e}");
     let e = ControlParams::from_table(&toml::from_str("reaction_tme_s = 0.1").unwrap()).unwrap_err();

@@ -1,6 +1,6 @@
 //! Composite rigid-body algorithm: the joint-space mass matrix `M(q)` (RBDA Table 6.2), and the
-//! nonlinear effects `b(q, q̇) = C(q, q̇) q̇ + g(q)` (RNEA with q̈ = 0), so that
-//! `M q̈ + b = τ + Jᵀ fext`.
+//! nonlinear effects `b(q, q̇) = C(q, q̇) q̇ + g(q) − Jᵀ fext` (RNEA with q̈ = 0), so that
+//! `M q̈ + b = τ`.
 //!
 //! Backward pass: composite inertia `I^cᵢ = Iᵢ + Σ x I^c_child`; column i: `F = I^cᵢ sᵢ`,
 //! `M_ii = sᵢᵀF`, then `F` is carried to each ancestor j with a DOF: `M_ij = M_ji = sⱼᵀ F`.
@@ -47,7 +47,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVec) -> Result<&'a DMat,
     Ok(&data.mass_matrix)
 }
 
-/// Nonlinear effects `b = C q̇ + g − Jᵀfext` (RNEA at q̈ = 0) into `data.nle`.
+/// Nonlinear effects `b` (RNEA at q̈ = 0) into `data.nle`: `b = C q̇ + g`, minus `Jᵀ fext` when
+/// external wrenches are given, so that `M q̈ + b = τ` always holds.
 pub fn nonlinear_effects<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
     check_q(model, q)?;
     check_v(model, "v", v)?;

@@ -616,8 +616,9 @@ impl LimbIk {
                 None => (IkStatus::IterationLimit, q, ev),
             };
             if stalled {
-                let st = if pose_ok { IkStatus::Converged } else { IkStatus::OutOfReach };
-                break if pose_ok { (st, q, ev) } else { (st, bq, bev) };
+                // Converged only if the pose is reached without collision; otherwise the target
+                // cannot be reached within the limits: the best (admissible first) iterate.
+                break if pose_ok && admissible { (IkStatus::Converged, q, ev) } else { (IkStatus::OutOfReach, bq, bev) };
             }
             if iterations >= s.max_iterations {
                 break (status, bq, bev);
