@@ -270,6 +270,9 @@ impl Aircraft {
     /// [`Wind::advance`] before it for stateful winds.
     pub fn step(&self, dt: f64, state: &AircraftState, controls: &Controls, wind: &Wind) -> Result<AircraftState, AircraftError> {
         check_finite("dt", &[dt])?;
+        if dt <= 0.0 {
+            return Err(AircraftError::InvalidValue { field: "dt".into(), value: dt, reason: "the step must be positive".into() });
+        }
         let t = state.time_s;
         let k1 = self.derivatives(t, state, controls, wind)?;
         let s2 = advance(state, &k1, 0.5 * dt);

@@ -103,6 +103,8 @@ fn nan_states_and_bad_controls_are_typed_errors() {
     s.omega_body[1] = f64::INFINITY;
     let m = ac.step(0.01, &s, &trim.controls, &Wind::None).expect_err("inf").to_string();
     assert!(m.contains("omega_body[1]"), "{m}");
+    let m = ac.step(-0.01, &trim.state, &trim.controls, &Wind::None).expect_err("dt").to_string();
+    assert!(m.contains("`dt`") && m.contains("positive"), "{m}");
     let mut s = trim.state;
     s.position_ned[2] = f64::NAN;
     assert!(ac.hinge_moments(&s, &trim.controls, &Wind::None).expect_err("nan").to_string().contains("position_ned[2]"));
