@@ -34,6 +34,24 @@ fn linearisation_matches_forward_differences_of_the_public_derivatives() {
             assert!((fd - a[(row, col)]).abs() < tol, "A({row},{col}) = {} but finite difference {fd}", a[(row, col)]);
         }
     }
+    // B: forward differences in each control (aileron, elevator, rudder [rad]; thrust [N]).
+    for col in 0..4 {
+        let h = if col == 3 { 1.0 } else { 1e-4 };
+        let mut c = trim.controls;
+        match col {
+            0 => c.aileron += h,
+            1 => c.elevator += h,
+            2 => c.rudder += h,
+            _ => c.thrust += h,
+        }
+        let d = ac.derivatives(0.0, &trim.state, &c, &Wind::None).expect("valid");
+        let f = [d.velocity_dot_body, d.omega_dot_body];
+        for row in 0..6 {
+            let fd = (f[row / 3][row % 3] - f0[row / 3][row % 3]) / h;
+            let tol = 1e-3 * (1.0 + b[(row, col)].abs());
+            assert!((fd - b[(row, col)]).abs() < tol, "B({row},{col}) = {} but finite difference {fd}", b[(row, col)]);
+        }
+    }
     // Elevator column: q̇ per rad of elevator is negative (TE down pitches nose down).
     assert!(b[(4, 1)] < 0.0);
     // Aileron column: ṗ per rad positive (right wing down).
