@@ -2,6 +2,7 @@
 //! identities (ABA∘RNEA, M q̈ + b = RNEA), a mass matrix and Coriolis terms that share no code
 //! with the recursive algorithms (Σ Jᵢᵀ Mᵢ Jᵢ and Christoffel symbols), gravity from the potential
 //! energy, energy conservation, and the moving base.
+#![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm_core::algo::{self, ReferenceFrame};
 use dhm_core::math::{DMat, DVec, Mat6, Real, Vec3};

@@ -1,5 +1,6 @@
 //! Property tests of the spatial algebra: group laws of transforms, duality of motion and force,
 //! inertia transforms, and agreement of the block formulas with the 6×6 matrices.
+#![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm_core::math::{Mat3, Vec3, Vec6};
 use dhm_core::spatial::{transform_articulated_to_parent, Force, Inertia, Motion, SpatialTransform};
