@@ -248,6 +248,9 @@ pub struct Human {
     fext_full: Vec<Force>,
     k: [DVec; 4],
     xtmp: DVec,
+    x0: DVec,
+    q_s: DVec,
+    v_s: DVec,
 }
 
 /// Inputs held constant over one step.
@@ -405,6 +408,9 @@ impl Human {
             fext_full: vec![Force::zero(); nb],
             k: [DVec::zeros(nx), DVec::zeros(nx), DVec::zeros(nx), DVec::zeros(nx)],
             xtmp: DVec::zeros(nx),
+            x0: DVec::zeros(nx),
+            q_s: DVec::zeros(nv),
+            v_s: DVec::zeros(nv),
         };
         h.reset(&BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81)));
         Ok(h)
@@ -565,7 +571,8 @@ impl Human {
             }
         }
         let inputs = Inputs { seat, wrenches };
-        let x0 = self.state.x.clone();
+        let mut x0 = std::mem::take(&mut self.x0);
+        x0.copy_from(&self.state.x);
         let mut k = std::mem::take(&mut self.k);
         let mut xtmp = std::mem::take(&mut self.xtmp);
         let result = (|| -> Result<(), HumanError> {
@@ -605,6 +612,7 @@ impl Human {
         })();
         self.k = k;
         self.xtmp = xtmp;
+        self.x0 = x0;
         result?;
         // Keep quaternion filter states unit.
         for l in &self.limbs {
@@ -648,11 +656,21 @@ impl Human {
 
     /// ẋ = f(x, inputs). With `capture`, fills the outputs.
     fn derivative(&mut self, x: &DVec, xd: &mut DVec, inp: &Inputs<'_>, capture: bool) -> Result<(), HumanError> {
+        let nv = self.hm.model.nv();
+        let (mut q, mut v) = (std::mem::take(&mut self.q_s), std::mem::take(&mut self.v_s));
+        q.copy_from(&x.rows(0, nv));
+        v.copy_from(&x.rows(nv, nv));
+        let r = self.derivative_at(x, &q, &v, xd, inp, capture);
+        self.q_s = q;
+        self.v_s = v;
+        r
+    }
+
+    /// [`Self::derivative`] with q and v already unpacked from x.
+    fn derivative_at(&mut self, x: &DVec, q: &DVec, v: &DVec, xd: &mut DVec, inp: &Inputs<'_>, capture: bool) -> Result<(), HumanError> {
         let model = &self.hm.model;
         let nv = model.nv();
         let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
-        let q = x.rows(0, nv).into_owned();
-        let v = x.rows(nv, nv).into_owned();
         let t_r = self.params.reaction_time_s;
         let w_r = self.params.reference_filter_rad_s;
         // Kinematics in the seat frame; torso joint accelerations left out (see module doc).
@@ -827,7 +845,8 @@ impl Human {
             out.q.copy_from(&q);
             out.v.copy_from(&v);
             out.q_ref.copy_from(&self.q_ref_full);
-            out.deflection.copy_from(&(&q - &self.q_ref_full));
+            out.deflection.copy_from(q);
+            out.deflection -= &self.q_ref_full;
             out.tau.copy_from(&self.tau);
             out.ddq.copy_from(ddq);
         }
