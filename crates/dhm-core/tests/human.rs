@@ -153,7 +153,34 @@ fn axes_follow_conventions() {
     q[i("r_knee_flex")] = 0.5;
     let s2 = frame_pos(m, &q, "r_sole");
     assert!(s2.x < s0.x - 0.1 && s2.z > s0.z);
-    // Dorsiflexion lifts the toes: a point ahead of the ankle on the foot goes up. Use the foot CoM.
+    // Dorsiflexion lifts the toes: the foot's CoM, ahead of the ankle, goes up. Inversion turns
+    // the sole medially: the right sole's outward normal (−z of r_sole) turns to +y (left).
+    let foot_com = |q: &DVec| {
+        let mut d = m.make_data();
+        forward_kinematics(m, &mut d, &BaseMotion::fixed(Vec3::zeros()), q).expect("sizes");
+        let b = m.body_id("r_foot").expect("r_foot");
+        d.world_from_body[b.0].transform_point(&m.body(b).inertia.com)
+    };
+    let mut q = q0.clone();
+    let c0 = foot_com(&q);
+    q[i("r_ankle_flex")] = 0.3;
+    assert!(foot_com(&q).z > c0.z + 0.01, "dorsiflexion lifts the toes");
+    let sole_normal = |q: &DVec| {
+        let mut d = m.make_data();
+        forward_kinematics(m, &mut d, &BaseMotion::fixed(Vec3::zeros()), q).expect("sizes");
+        update_frame_placements(m, &mut d);
+        -(d.world_from_frame[m.frame_id("r_sole").expect("r_sole").0].rotation.column(2).into_owned())
+    };
+    let mut q = q0.clone();
+    q[i("r_ankle_inv")] = 0.3;
+    assert!(sole_normal(&q).y > 0.2, "inversion turns the right sole to the left: {}", sole_normal(&q));
+    let mut q = q0.clone();
+    q[i("l_ankle_inv")] = 0.3;
+    let mut d = m.make_data();
+    forward_kinematics(m, &mut d, &BaseMotion::fixed(Vec3::zeros()), &q).expect("sizes");
+    update_frame_placements(m, &mut d);
+    let n_left = -(d.world_from_frame[m.frame_id("l_sole").expect("l_sole").0].rotation.column(2).into_owned());
+    assert!(n_left.y < -0.2, "inversion turns the left sole to the right: {n_left}");
     // Trunk flexion moves the head forward; lumbar_lat positive bends to the right (−y).
     let mut q = q0.clone();
     q[i("lumbar_flex")] = 0.3;
