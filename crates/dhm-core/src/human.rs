@@ -576,32 +576,31 @@ impl Human {
         let mut k = std::mem::take(&mut self.k);
         let mut xtmp = std::mem::take(&mut self.xtmp);
         let result = (|| -> Result<(), HumanError> {
-            self.derivative(&x0, &mut k[0], &inputs, true)?;
+            let [k1, k2, k3, k4] = &mut k;
+            self.derivative(&x0, k1, &inputs, true)?;
             match self.integrator {
                 Integrator::Rk4 => {
                     xtmp.copy_from(&x0);
-                    xtmp.axpy(dt / 2.0, &k[0], 1.0);
-                    let (k0, rest) = k.split_at_mut(1);
-                    let _ = k0;
-                    self.derivative(&xtmp, &mut rest[0], &inputs, false)?;
+                    xtmp.axpy(dt / 2.0, k1, 1.0);
+                    self.derivative(&xtmp, k2, &inputs, false)?;
                     xtmp.copy_from(&x0);
-                    xtmp.axpy(dt / 2.0, &rest[0], 1.0);
-                    self.derivative(&xtmp, &mut rest[1], &inputs, false)?;
+                    xtmp.axpy(dt / 2.0, k2, 1.0);
+                    self.derivative(&xtmp, k3, &inputs, false)?;
                     xtmp.copy_from(&x0);
-                    xtmp.axpy(dt, &rest[1], 1.0);
-                    self.derivative(&xtmp, &mut rest[2], &inputs, false)?;
+                    xtmp.axpy(dt, k3, 1.0);
+                    self.derivative(&xtmp, k4, &inputs, false)?;
                     let x = &mut self.state.x;
-                    x.axpy(dt / 6.0, &k[0], 1.0);
-                    x.axpy(dt / 3.0, &k[1], 1.0);
-                    x.axpy(dt / 3.0, &k[2], 1.0);
-                    x.axpy(dt / 6.0, &k[3], 1.0);
+                    x.axpy(dt / 6.0, k1, 1.0);
+                    x.axpy(dt / 3.0, k2, 1.0);
+                    x.axpy(dt / 3.0, k3, 1.0);
+                    x.axpy(dt / 6.0, k4, 1.0);
                 }
                 Integrator::SemiImplicitEuler => {
                     let nv = self.hm.model.nv();
                     let x = &mut self.state.x;
                     // v first, then q with the new v; the rest explicit Euler.
                     for i in nv..self.nx {
-                        x[i] += dt * k[0][i];
+                        x[i] += dt * k1[i];
                     }
                     for i in 0..nv {
                         x[i] += dt * x[nv + i];
@@ -623,6 +622,8 @@ impl Human {
             }
         }
         if let Some(i) = self.state.x.iter().position(|v| !v.is_finite()) {
+            // Leave the state as it was before the step, so that it can be inspected or saved.
+            self.state.x.copy_from(&self.x0);
             return Err(HumanError::NonFinite { what: format!("state ({})", self.state_name(i)), index: i });
         }
         self.state.t += dt;

@@ -284,6 +284,13 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     t[0] = Some(SpatialTransform::new(dhm_core::math::Mat3::identity() * 2.0, Vec3::new(0.3, 0.0, 0.0)));
     let e = h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap_err();
     assert!(e.to_string().contains("not a proper rotation"), "{e}");
+    // A finite but absurd wrench drives the state to infinity: the step fails, naming the state
+    // entry, and leaves the state as it was.
+    let before = h.state().clone();
+    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
+    let e = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &w).unwrap_err();
+    assert!(e.to_string().contains("non-finite value in state"), "{e}");
+    assert_eq!(h.state(), &before);
     let mut bad = h.state().clone();
     bad.x[40] = f64::NAN;
     let e = h.set_state(bad).unwrap_err();
