@@ -54,6 +54,7 @@ fn right_leg() -> Model {
     b.build().unwrap()
 }
 
+#[derive(Clone)]
 struct Limb {
     model: Model,
     tip: FrameId,
@@ -103,8 +104,8 @@ fn target_at(ik: &mut LimbIk, q: &Vec7) -> IkTarget {
 #[test]
 fn random_reachable_targets_converge_within_limits() {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-    for l in limbs() {
-        let backend = if std::env::var("IK_CLARABEL").is_ok() { QpBackend::Clarabel } else { QpBackend::ActiveSet };
+    // Both backends: Clarabel (the reference) and the active set (the default).
+    for (l, backend) in limbs().into_iter().flat_map(|l| [(l.clone(), QpBackend::Clarabel), (l, QpBackend::ActiveSet)]) {
         let mut ik = solver(&l, IkSettings { qp_backend: backend, ..IkSettings::default() }, None);
         let (n, mut converged, mut max_it) = (60, 0, 0);
         for _ in 0..n {
@@ -124,7 +125,7 @@ fn random_reachable_targets_converge_within_limits() {
             }
         }
         println!("{:?}: {converged}/{n} converged, max {max_it} iterations", l.kind);
-        assert!(converged >= n * 9 / 10, "{:?}: only {converged}/{n} converged", l.kind);
+        assert!(converged >= n * 9 / 10, "{:?} {backend:?}: only {converged}/{n} converged", l.kind);
         assert!(max_it <= 50);
     }
 }

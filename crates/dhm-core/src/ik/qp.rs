@@ -110,6 +110,13 @@ impl ClarabelQp {
             input_sparse_dropzeros: false,
             equilibrate_enable: false,
             max_iter: 100,
+            // Tight tolerances: near convergence the step is tiny and the posture direction
+            // nearly flat, and Clarabel's default gap tolerances (1e-8) left errors of 3 mrad in
+            // it, which kept half the cold IK solves from converging.
+            tol_gap_abs: 1e-14,
+            tol_gap_rel: 1e-14,
+            tol_feas: 1e-12,
+            tol_ktratio: 1e-10,
             ..DefaultSettings::default()
         };
         let cones = [NonnegativeConeT(m)];
