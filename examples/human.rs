@@ -43,7 +43,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let h = HumanModel::builtin_male()?;
     let m = &h.model;
     println!("dhm built-in pilot '{}': stature {:.3} m, mass {:.1} kg, {:?}", m.name, h.subject.stature_m, h.subject.mass_kg, h.subject.sex);
-    println!("  {} bodies, {} DOF, total mass {:.3} kg, seat plane → hip joint centres {:.1} mm\n", m.num_bodies(), m.nv(), m.total_mass(), h.seat_to_hip_m * 1e3);
+    println!(
+        "  {} bodies, {} DOF, total mass {:.3} kg, seat plane → hip joint centres {:.1} mm\n",
+        m.num_bodies(),
+        m.nv(),
+        m.total_mass(),
+        h.seat_to_hip_m * 1e3
+    );
 
     println!("{:<12} {:>9} {:>10}   {:<28}", "segment", "mass [kg]", "length [m]", "CoM in body frame [m]");
     for s in h.segments() {

@@ -449,7 +449,11 @@ impl CoupledSim {
         };
         // The hand's grasp frame (rigid on the hand) is what the grip spring holds to the stick.
         let r_grasp = hand.pose.rotation * self.grasp.translation.vector;
-        let grasp = FrameMotion { pose: hand.pose * self.grasp, linear_velocity: hand.linear_velocity + hand.angular_velocity.cross(&r_grasp), angular_velocity: hand.angular_velocity };
+        let grasp = FrameMotion {
+            pose: hand.pose * self.grasp,
+            linear_velocity: hand.linear_velocity + hand.angular_velocity.cross(&r_grasp),
+            angular_velocity: hand.angular_velocity,
+        };
         let mut w = self.grip.wrench(&grasp, &stick_in_pelvis, "pelvis");
         // On the hand about its r_grip origin.
         w.torque_on_hand += r_grasp.cross(&w.force_on_hand);
@@ -501,7 +505,12 @@ impl CoupledSim {
         }
         // 6. the stick.
         if mode.stick_free {
-            let u = StickInputs { grip_force_in_seat: w_seat.force_on_stick, grip_torque_in_seat: w_seat.torque_on_stick, hinge, specific_force_in_seat: sf_pivot_seat };
+            let u = StickInputs {
+                grip_force_in_seat: w_seat.force_on_stick,
+                grip_torque_in_seat: w_seat.torque_on_stick,
+                hinge,
+                specific_force_in_seat: sf_pivot_seat,
+            };
             let next = self.stick.step_rk4(dt, &self.stick_state, &u);
             if !next.to_array().iter().all(|v| v.is_finite()) {
                 return Err(CoupledError::Invalid { key: "stick state".into(), why: format!("non-finite at t = {t} s: {next:?}") });
@@ -546,7 +555,20 @@ impl CoupledSim {
                 n.push(format!("{dof}_{part}"));
             }
         }
-        for s in ["phi_rad", "theta_rad", "psi_rad", "p_rad_s", "q_rad_s", "r_rad_s", "alpha_rad", "beta_rad", "airspeed_mps", "load_factor_g", "altitude_m", "gust_mps"] {
+        for s in [
+            "phi_rad",
+            "theta_rad",
+            "psi_rad",
+            "p_rad_s",
+            "q_rad_s",
+            "r_rad_s",
+            "alpha_rad",
+            "beta_rad",
+            "airspeed_mps",
+            "load_factor_g",
+            "altitude_m",
+            "gust_mps",
+        ] {
             n.push(s.into());
         }
         n
@@ -581,7 +603,20 @@ impl CoupledSim {
         }
         let [phi, theta, psi] = s.aircraft.euler();
         let w = s.aircraft.omega_body;
-        out.extend_from_slice(&[phi, theta, psi, w.x, w.y, w.z, s.air.alpha_rad, s.air.beta_rad, s.air.airspeed_mps, s.load_factor, s.aircraft.altitude_m(), s.gust_mps]);
+        out.extend_from_slice(&[
+            phi,
+            theta,
+            psi,
+            w.x,
+            w.y,
+            w.z,
+            s.air.alpha_rad,
+            s.air.beta_rad,
+            s.air.airspeed_mps,
+            s.load_factor,
+            s.aircraft.altitude_m(),
+            s.gust_mps,
+        ]);
         Ok(())
     }
 
@@ -599,9 +634,24 @@ impl CoupledSim {
         }
         let skin = [0.85, 0.65, 0.5, 1.0];
         let mut prims = vec![
-            Primitive { frame: "aircraft".into(), id: "fuselage".into(), shape: Shape::Box { pose: Isometry3::translation(-1.5, 0.0, 0.0), size: Vector3::new(8.0, 1.3, 1.4) }, color: [0.8, 0.8, 0.85, 0.3] },
-            Primitive { frame: "aircraft".into(), id: "wing".into(), shape: Shape::Box { pose: Isometry3::translation(0.0, 0.0, 0.7), size: Vector3::new(1.6, 11.0, 0.15) }, color: [0.8, 0.8, 0.85, 0.3] },
-            Primitive { frame: "aircraft".into(), id: "tail".into(), shape: Shape::Box { pose: Isometry3::translation(-5.2, 0.0, -0.6), size: Vector3::new(1.0, 3.5, 0.1) }, color: [0.8, 0.8, 0.85, 0.3] },
+            Primitive {
+                frame: "aircraft".into(),
+                id: "fuselage".into(),
+                shape: Shape::Box { pose: Isometry3::translation(-1.5, 0.0, 0.0), size: Vector3::new(8.0, 1.3, 1.4) },
+                color: [0.8, 0.8, 0.85, 0.3],
+            },
+            Primitive {
+                frame: "aircraft".into(),
+                id: "wing".into(),
+                shape: Shape::Box { pose: Isometry3::translation(0.0, 0.0, 0.7), size: Vector3::new(1.6, 11.0, 0.15) },
+                color: [0.8, 0.8, 0.85, 0.3],
+            },
+            Primitive {
+                frame: "aircraft".into(),
+                id: "tail".into(),
+                shape: Shape::Box { pose: Isometry3::translation(-5.2, 0.0, -0.6), size: Vector3::new(1.0, 3.5, 0.1) },
+                color: [0.8, 0.8, 0.85, 0.3],
+            },
             Primitive {
                 frame: "stick_shaft".into(),
                 id: "stick".into(),
@@ -610,17 +660,28 @@ impl CoupledSim {
             },
         ];
         for (i, b) in model.bodies().iter().enumerate() {
-            let children: Vec<Vector3<f64>> = model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
+            let children: Vec<Vector3<f64>> =
+                model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
             let mut k = 0;
             for c in &children {
                 if c.norm() > 1e-3 {
-                    prims.push(Primitive { frame: b.name.clone(), id: format!("{}_{k}", b.name), shape: Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 }, color: skin });
+                    prims.push(Primitive {
+                        frame: b.name.clone(),
+                        id: format!("{}_{k}", b.name),
+                        shape: Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 },
+                        color: skin,
+                    });
                     k += 1;
                 }
             }
             if k == 0 && b.inertia.mass > 0.0 {
                 let r = (b.inertia.com.norm() * 0.8).clamp(0.03, 0.1);
-                prims.push(Primitive { frame: b.name.clone(), id: format!("{}_0", b.name), shape: Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r.min(0.06) }, color: skin });
+                prims.push(Primitive {
+                    frame: b.name.clone(),
+                    id: format!("{}_0", b.name),
+                    shape: Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r.min(0.06) },
+                    color: skin,
+                });
             }
         }
         (frames, prims)
@@ -670,7 +731,12 @@ impl ConditionRun {
 /// Runs one condition of a scenario for `scenario.n_steps()` steps, recording every step and,
 /// if `scene_every_n_steps > 0`, the 3D scene every that many steps. `progress(i, n)` is called
 /// every 1 % of the steps.
-pub fn run_condition(scenario: &Scenario, condition: &Condition, scene_every_n_steps: usize, progress: &mut dyn FnMut(usize, usize)) -> Result<ConditionRun, CoupledError> {
+pub fn run_condition(
+    scenario: &Scenario,
+    condition: &Condition,
+    scene_every_n_steps: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<ConditionRun, CoupledError> {
     let t0 = std::time::Instant::now();
     let mut sim = CoupledSim::new(scenario, condition)?;
     let setup_wall_s = t0.elapsed().as_secs_f64();
@@ -699,13 +765,25 @@ pub fn run_condition(scenario: &Scenario, condition: &Condition, scene_every_n_s
     }
     let wall_s = t1.elapsed().as_secs_f64();
     let urdf = dhm_core::urdf::to_urdf(sim.human.model());
-    Ok(ConditionRun { condition: condition.clone(), recorder: rec, wall_s, setup_wall_s, sim_s: n as f64 * scenario.step_s, urdf, ik_failures: sim.ik_failures() })
+    Ok(ConditionRun {
+        condition: condition.clone(),
+        recorder: rec,
+        wall_s,
+        setup_wall_s,
+        sim_s: n as f64 * scenario.step_s,
+        urdf,
+        ik_failures: sim.ik_failures(),
+    })
 }
 
 /// Writes one condition's CSV (`<name>.csv`) and MCAP log (`<name>.mcap`: 3D scene, every
 /// signal, the pilot's URDF and the scenario as attachments, scenario and software version as
 /// metadata) into `dir`. Returns the two paths.
-pub fn write_condition_outputs(dir: &std::path::Path, scenario: &Scenario, run: &ConditionRun) -> Result<(std::path::PathBuf, std::path::PathBuf), CoupledError> {
+pub fn write_condition_outputs(
+    dir: &std::path::Path,
+    scenario: &Scenario,
+    run: &ConditionRun,
+) -> Result<(std::path::PathBuf, std::path::PathBuf), CoupledError> {
     use crate::record::{McapAttachment, McapOptions};
     use std::collections::BTreeMap;
     std::fs::create_dir_all(dir).map_err(|e| CoupledError::Invalid { key: "output directory".into(), why: format!("creating {}: {e}", dir.display()) })?;
@@ -715,7 +793,10 @@ pub fn write_condition_outputs(dir: &std::path::Path, scenario: &Scenario, run: 
     let scenario_toml = scenario.to_toml_string()?;
     let mut metadata = BTreeMap::new();
     metadata.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), scenario_toml.clone()), ("condition".to_string(), name.clone())]));
-    metadata.insert("software".to_string(), BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]));
+    metadata.insert(
+        "software".to_string(),
+        BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+    );
     let opts = McapOptions {
         metadata,
         attachments: vec![

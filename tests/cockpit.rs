@@ -222,7 +222,8 @@ fn hand_mass_on_the_grip_spring_with_rk4_at_1ms_settles() {
 fn seat_motion_maps_to_pelvis_axes() {
     let layout = CockpitLayout::builtin();
     // Level flight: the accelerometer reads 1 g up, i.e. −g along FRD z.
-    let seat = aircraft::SeatMotion { specific_force_body: Vector3::new(0.0, 0.0, -9.81), omega_body: Vector3::new(0.1, 0.0, 0.0), omega_dot_body: Vector3::zeros() };
+    let seat =
+        aircraft::SeatMotion { specific_force_body: Vector3::new(0.0, 0.0, -9.81), omega_body: Vector3::new(0.1, 0.0, 0.0), omega_dot_body: Vector3::zeros() };
     let pm = layout.seat_motion_in_pelvis(&seat);
     let recline = 13f64.to_radians();
     assert!((pm.specific_force.z - 9.81 * recline.cos()).abs() < 1e-9, "{:?}", pm.specific_force);
@@ -255,7 +256,8 @@ fn malformed_cockpit_files_name_the_key() {
     assert!(e.to_string().contains("lenght_m"), "{e}");
     let e = CockpitLayout::from_toml_str(&good.replace("length_m = 0.55", "length_m = -0.55")).expect_err("negative");
     assert!(e.to_string().contains("stick.length_m"), "{e}");
-    let e = CockpitLayout::from_toml_str(&good.replace("translational_stiffness_n_per_m = 20000.0", "translational_stiffness_n_per_m = 0.0")).expect_err("zero");
+    let e =
+        CockpitLayout::from_toml_str(&good.replace("translational_stiffness_n_per_m = 20000.0", "translational_stiffness_n_per_m = 0.0")).expect_err("zero");
     assert!(e.to_string().contains("grip.translational_stiffness_n_per_m"), "{e}");
     let e = CockpitLayout::from_file("/nonexistent/cockpit.toml").expect_err("missing file");
     assert!(e.to_string().contains("/nonexistent/cockpit.toml"), "{e}");

@@ -223,7 +223,8 @@ fn the_logs_and_figures_of_every_condition_are_written_and_read_back() {
         // this with an independent reader).
         let bytes = std::fs::read(&mcap_path).expect("mcap");
         let summary = mcap::Summary::read(&bytes).expect("summary").expect("has a summary");
-        let topics: std::collections::BTreeMap<_, _> = summary.channels.values().map(|c| (c.topic.clone(), c.schema.as_ref().map(|s| s.name.clone()))).collect();
+        let topics: std::collections::BTreeMap<_, _> =
+            summary.channels.values().map(|c| (c.topic.clone(), c.schema.as_ref().map(|s| s.name.clone()))).collect();
         assert_eq!(topics.get("/signals"), Some(&Some("dhm.Signals".to_string())), "{topics:?}");
         assert_eq!(topics.get("/tf"), Some(&Some("foxglove.FrameTransforms".to_string())));
         assert_eq!(topics.get("/scene"), Some(&Some("foxglove.SceneUpdate".to_string())));

@@ -9,10 +9,11 @@ use std::path::PathBuf;
 const DOFS: [&str; 7] = ["shoulder_flex", "shoulder_abd", "shoulder_rot", "elbow_flex", "forearm_pro", "wrist_flex", "wrist_dev"];
 
 fn channels() -> Vec<String> {
-    let mut c: Vec<String> = ["stick_aileron_rad", "stick_aileron_ref_rad", "stick_elevator_rad", "stick_elevator_ref_rad", "grip_force_x_N", "phi_rad", "psi_rad"]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
+    let mut c: Vec<String> =
+        ["stick_aileron_rad", "stick_aileron_ref_rad", "stick_elevator_rad", "stick_elevator_ref_rad", "grip_force_x_N", "phi_rad", "psi_rad"]
+            .iter()
+            .map(|s| s.to_string())
+            .collect();
     for d in DOFS {
         c.push(format!("r_{d}_q_rad"));
         c.push(format!("r_{d}_q_ref_rad"));
@@ -34,9 +35,24 @@ fn run(scale: f64) -> Recorder {
         FrameDef { name: "stick_grip".into(), parent: "aircraft".into() },
     ];
     let prims = vec![
-        Primitive { frame: "aircraft".into(), id: "fuselage".into(), shape: Shape::Box { pose: Isometry3::identity(), size: Vector3::new(7.0, 1.1, 1.4) }, color: [0.8, 0.8, 0.85, 0.4] },
-        Primitive { frame: "r_upper_arm".into(), id: "r_upper_arm".into(), shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, -0.28), radius: 0.045 }, color: [0.9, 0.6, 0.4, 1.0] },
-        Primitive { frame: "stick_grip".into(), id: "grip".into(), shape: Shape::Sphere { centre: Vector3::zeros(), radius: 0.02 }, color: [0.1, 0.1, 0.1, 1.0] },
+        Primitive {
+            frame: "aircraft".into(),
+            id: "fuselage".into(),
+            shape: Shape::Box { pose: Isometry3::identity(), size: Vector3::new(7.0, 1.1, 1.4) },
+            color: [0.8, 0.8, 0.85, 0.4],
+        },
+        Primitive {
+            frame: "r_upper_arm".into(),
+            id: "r_upper_arm".into(),
+            shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, -0.28), radius: 0.045 },
+            color: [0.9, 0.6, 0.4, 1.0],
+        },
+        Primitive {
+            frame: "stick_grip".into(),
+            id: "grip".into(),
+            shape: Shape::Sphere { centre: Vector3::zeros(), radius: 0.02 },
+            color: [0.1, 0.1, 0.1, 1.0],
+        },
     ];
     r.set_scene(frames, prims).expect("valid scene");
     for i in 0..300 {
@@ -45,7 +61,13 @@ fn run(scale: f64) -> Recorder {
         let row: Vec<f64> = names
             .iter()
             .enumerate()
-            .map(|(j, n)| if n.ends_with("_ref_rad") { 0.0 } else { scale * bump * (0.05 + 0.01 * j as f64) * (t * 3.0 + j as f64).sin().abs().max(0.2) + 0.1 / 3.0_f64.powi(j as i32 % 5) * t })
+            .map(|(j, n)| {
+                if n.ends_with("_ref_rad") {
+                    0.0
+                } else {
+                    scale * bump * (0.05 + 0.01 * j as f64) * (t * 3.0 + j as f64).sin().abs().max(0.2) + 0.1 / 3.0_f64.powi(j as i32 % 5) * t
+                }
+            })
             .collect();
         r.push(t, &row).expect("row");
         if i % 5 == 0 {
@@ -102,7 +124,10 @@ fn bad_channels_and_rows_are_rejected_with_the_name() {
     let e = r.push(0.0, &[1.0]).expect_err("short row");
     assert!(e.to_string().contains("expected 2, got 1"), "{e}");
     assert!(r.column("c_rad").expect_err("unknown").to_string().contains("c_rad"));
-    let e = r.set_scene(vec![FrameDef { name: "a".into(), parent: "w".into() }], vec![Primitive { frame: "b".into(), id: "x".into(), shape: Shape::Sphere { centre: Vector3::zeros(), radius: 0.1 }, color: [1.0; 4] }]);
+    let e = r.set_scene(
+        vec![FrameDef { name: "a".into(), parent: "w".into() }],
+        vec![Primitive { frame: "b".into(), id: "x".into(), shape: Shape::Sphere { centre: Vector3::zeros(), radius: 0.1 }, color: [1.0; 4] }],
+    );
     assert!(e.expect_err("undefined frame").to_string().contains("`b`"));
 }
 
@@ -110,7 +135,10 @@ fn write_mcap(name: &str) -> (PathBuf, Recorder) {
     let r = run(1.0);
     let mut meta = BTreeMap::new();
     meta.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), dhm::scenario::PAPER_TOML.to_string())]));
-    meta.insert("software".to_string(), BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]));
+    meta.insert(
+        "software".to_string(),
+        BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+    );
     let opts = McapOptions {
         metadata: meta,
         attachments: vec![McapAttachment { name: "pilot.urdf".into(), media_type: "application/xml".into(), data: b"<robot name=\"pilot\"/>".to_vec() }],
@@ -226,10 +254,13 @@ fn paper_figures_are_written_decode_and_are_not_blank() {
         let channels = info.color_type.samples();
         let white = px.chunks(channels).filter(|p| p.iter().take(3).all(|&v| v == 255)).count();
         let total = px.len() / channels;
-        let coloured = px.chunks(channels).filter(|p| {
-            let (r, g, b) = (p[0] as i32, p[1] as i32, p[2] as i32);
-            (r - g).abs() > 40 || (g - b).abs() > 40 || (r - b).abs() > 40
-        }).count();
+        let coloured = px
+            .chunks(channels)
+            .filter(|p| {
+                let (r, g, b) = (p[0] as i32, p[1] as i32, p[2] as i32);
+                (r - g).abs() > 40 || (g - b).abs() > 40 || (r - b).abs() > 40
+            })
+            .count();
         assert!(white < total, "{} is blank", p.display());
         assert!(coloured > 500, "{}: only {coloured} coloured pixels (lines missing)", p.display());
         let dark = px.chunks(channels).filter(|p| p.iter().take(3).all(|&v| v < 60)).count();

@@ -116,7 +116,10 @@ impl GripParams {
     /// step `dt` is too long for RK4 ([`RK4_LAMBDA_DT_LIMIT`]).
     pub fn check_step(&self, dt: f64, hand_mass_kg: f64, hand_inertia_kg_m2: f64) -> Result<GripStepCheck, CockpitError> {
         if !(dt > 0.0 && hand_mass_kg > 0.0 && hand_inertia_kg_m2 > 0.0) {
-            return Err(CockpitError::Invalid { key: "grip step check".into(), why: format!("dt, mass and inertia must be > 0 (got {dt}, {hand_mass_kg}, {hand_inertia_kg_m2})") });
+            return Err(CockpitError::Invalid {
+                key: "grip step check".into(),
+                why: format!("dt, mass and inertia must be > 0 (got {dt}, {hand_mass_kg}, {hand_inertia_kg_m2})"),
+            });
         }
         let (kt, ct, kr, cr) = (
             self.translational_stiffness_n_per_m,
@@ -134,7 +137,10 @@ impl GripParams {
         if check.max_lambda_dt >= RK4_LAMBDA_DT_LIMIT {
             return Err(CockpitError::Invalid {
                 key: "grip".into(),
-                why: format!("|lambda| dt = {:.3} at dt = {dt} s exceeds the RK4 limit {RK4_LAMBDA_DT_LIMIT}; reduce the stiffness or the step", check.max_lambda_dt),
+                why: format!(
+                    "|lambda| dt = {:.3} at dt = {dt} s exceeds the RK4 limit {RK4_LAMBDA_DT_LIMIT}; reduce the stiffness or the step",
+                    check.max_lambda_dt
+                ),
             });
         }
         Ok(check)

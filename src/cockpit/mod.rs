@@ -261,11 +261,7 @@ impl CockpitLayout {
     pub fn seat_motion_in_pelvis(&self, seat: &aircraft::SeatMotion) -> PelvisMotion {
         // pelvis_from_body rotation = (body_from_pelvis)^-1.
         let r = self.body_from_pelvis().rotation.inverse();
-        PelvisMotion {
-            specific_force: r * seat.specific_force_body,
-            omega: r * seat.omega_body,
-            omega_dot: r * seat.omega_dot_body,
-        }
+        PelvisMotion { specific_force: r * seat.specific_force_body, omega: r * seat.omega_body, omega_dot: r * seat.omega_dot_body }
     }
 }
 

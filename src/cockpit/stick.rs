@@ -199,10 +199,16 @@ impl Stick {
         let a = surface_limits.aileron;
         let e = surface_limits.elevator;
         if !(a.min <= trim.aileron_rad && trim.aileron_rad <= a.max) {
-            return Err(CockpitError::Invalid { key: "trim.aileron".into(), why: format!("{} rad is outside the aileron limits [{}, {}]", trim.aileron_rad, a.min, a.max) });
+            return Err(CockpitError::Invalid {
+                key: "trim.aileron".into(),
+                why: format!("{} rad is outside the aileron limits [{}, {}]", trim.aileron_rad, a.min, a.max),
+            });
         }
         if !(e.min <= trim.elevator_rad && trim.elevator_rad <= e.max) {
-            return Err(CockpitError::Invalid { key: "trim.elevator".into(), why: format!("{} rad is outside the elevator limits [{}, {}]", trim.elevator_rad, e.min, e.max) });
+            return Err(CockpitError::Invalid {
+                key: "trim.elevator".into(),
+                why: format!("{} rad is outside the elevator limits [{}, {}]", trim.elevator_rad, e.min, e.max),
+            });
         }
         let limits = StickLimits {
             aileron_rad: [n * (a.min - trim.aileron_rad), n * (a.max - trim.aileron_rad)],

@@ -13,7 +13,7 @@
 //! Metadata records and attachments (the pilot's URDF, the scenario) are the caller's.
 //! Log times are the simulated times in nanoseconds from zero.
 
-use super::{Recorder, RecordError, Shape};
+use super::{RecordError, Recorder, Shape};
 use mcap::records::{MessageHeader, Metadata};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
@@ -111,7 +111,8 @@ pub fn frame_transforms_schema() -> String {
 /// JSON schema of `foxglove.SceneUpdate` (cube, sphere and cylinder primitives spelled out;
 /// the other primitive lists are left as generic objects, always empty here).
 pub fn scene_update_schema() -> String {
-    let shape = |title: &str| json!({"type": "object", "title": title, "properties": {"pose": pose_schema(), "size": vector3_schema(), "color": color_schema()}});
+    let shape =
+        |title: &str| json!({"type": "object", "title": title, "properties": {"pose": pose_schema(), "size": vector3_schema(), "color": color_schema()}});
     let cylinder = json!({"type": "object", "title": "foxglove.CylinderPrimitive", "properties": {
         "pose": pose_schema(), "size": vector3_schema(),
         "bottom_scale": {"type": "number"}, "top_scale": {"type": "number"}, "color": color_schema()}});
@@ -153,7 +154,8 @@ pub fn signals_schema(channels: &[String]) -> String {
     for c in channels {
         props.insert(c.clone(), json!({"type": "number"}));
     }
-    json!({"title": SIGNALS_SCHEMA, "description": "The recorded signals of one step (names end in their unit)", "type": "object", "properties": props}).to_string()
+    json!({"title": SIGNALS_SCHEMA, "description": "The recorded signals of one step (names end in their unit)", "type": "object", "properties": props})
+        .to_string()
 }
 
 fn stamp(t: f64) -> Value {
@@ -281,7 +283,8 @@ impl Recorder {
             if t_scene <= t_row {
                 if !self.primitives().is_empty() && t_scene >= next_scene_update {
                     write(&mut out, 1, scene, t_scene, &self.scene_update(t_scene))?;
-                    next_scene_update = if next_scene_update.is_finite() { next_scene_update + opts.scene_update_period_s } else { t_scene + opts.scene_update_period_s };
+                    next_scene_update =
+                        if next_scene_update.is_finite() { next_scene_update + opts.scene_update_period_s } else { t_scene + opts.scene_update_period_s };
                 }
                 write(&mut out, 0, tf, t_scene, &self.transforms(j))?;
                 j += 1;
@@ -293,8 +296,14 @@ impl Recorder {
             }
         }
         for a in &opts.attachments {
-            out.attach(&mcap::Attachment { log_time: 0, create_time: 0, name: a.name.clone(), media_type: a.media_type.clone(), data: std::borrow::Cow::Borrowed(&a.data) })
-                .map_err(err)?;
+            out.attach(&mcap::Attachment {
+                log_time: 0,
+                create_time: 0,
+                name: a.name.clone(),
+                media_type: a.media_type.clone(),
+                data: std::borrow::Cow::Borrowed(&a.data),
+            })
+            .map_err(err)?;
         }
         for (name, kv) in &opts.metadata {
             out.write_metadata(&Metadata { name: name.clone(), metadata: kv.clone() }).map_err(err)?;
@@ -302,7 +311,6 @@ impl Recorder {
         out.finish().map_err(err)?;
         let mut inner = out.into_inner();
         inner.flush().map_err(|source| RecordError::Io { path: path_for_errors.into(), source })
-
     }
 
     /// Writes the MCAP log to a file (creating its directory).

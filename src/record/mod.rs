@@ -29,9 +29,8 @@ use std::io::Write;
 use std::path::Path;
 
 /// Unit suffixes a channel name may end with.
-pub const UNIT_SUFFIXES: &[&str] = &[
-    "_rad", "_rad_s", "_rad_s2", "_deg", "_deg_s", "_m", "_mps", "_mps2", "_N", "_Nm", "_Nms_rad", "_Nm_rad", "_s", "_1", "_pct", "_kg", "_g", "_Pa",
-];
+pub const UNIT_SUFFIXES: &[&str] =
+    &["_rad", "_rad_s", "_rad_s2", "_deg", "_deg_s", "_m", "_mps", "_mps2", "_N", "_Nm", "_Nms_rad", "_Nm_rad", "_s", "_1", "_pct", "_kg", "_g", "_Pa"];
 
 /// Errors of the recorder.
 #[derive(Debug, thiserror::Error)]

@@ -79,11 +79,7 @@ fn values(rec: &Recorder, s: &SeriesSpec) -> Result<Vec<(f64, f64)>, RecordError
         Some(c) => Some(rec.column(c)?),
         None => None,
     };
-    Ok(t.iter()
-        .enumerate()
-        .map(|(i, &ti)| (ti, s.scale * (y[i] - m.as_ref().map_or(0.0, |m| m[i]))))
-        .filter(|(a, b)| a.is_finite() && b.is_finite())
-        .collect())
+    Ok(t.iter().enumerate().map(|(i, &ti)| (ti, s.scale * (y[i] - m.as_ref().map_or(0.0, |m| m[i])))).filter(|(a, b)| a.is_finite() && b.is_finite()).collect())
 }
 
 /// A line ready to draw: legend, palette index, points.
@@ -117,9 +113,7 @@ pub fn plot_panels(path: impl AsRef<Path>, fig: &FigureSpec, conditions: &[(&str
     let root = BitMapBackend::new(path, fig.size_px).into_drawing_area();
     root.fill(&WHITE).map_err(|e| perr(e.to_string()))?;
     let (title, body) = root.split_vertically(36);
-    title
-        .draw_text(&fig.title, &("sans-serif", 22).into_font().color(&BLACK), (12, 8))
-        .map_err(|e| perr(e.to_string()))?;
+    title.draw_text(&fig.title, &("sans-serif", 22).into_font().color(&BLACK), (12, 8)).map_err(|e| perr(e.to_string()))?;
     let areas = body.split_evenly((fig.panels.len().max(1), 1));
     for ((area, panel), lines) in areas.iter().zip(&fig.panels).zip(&data) {
         let pts = lines.iter().flat_map(|l| l.2.iter());
@@ -143,13 +137,7 @@ pub fn plot_panels(path: impl AsRef<Path>, fig: &FigureSpec, conditions: &[(&str
             .y_label_area_size(64)
             .build_cartesian_2d(t0..t1, (y0 - pad)..(y1 + pad))
             .map_err(|e| perr(e.to_string()))?;
-        chart
-            .configure_mesh()
-            .x_desc("t / s")
-            .y_desc(panel.y_label.as_str())
-            .label_style(("sans-serif", 13))
-            .draw()
-            .map_err(|e| perr(e.to_string()))?;
+        chart.configure_mesh().x_desc("t / s").y_desc(panel.y_label.as_str()).label_style(("sans-serif", 13)).draw().map_err(|e| perr(e.to_string()))?;
         for (label, colour, points) in lines {
             let c = PALETTE[colour % PALETTE.len()];
             chart
@@ -195,7 +183,10 @@ pub fn paper_figures(dir: impl AsRef<Path>, conditions: &[(&str, &Recorder)], de
     };
     let fig6 = FigureSpec {
         title: "Stick angles during the gust (cf. paper Fig. 6)".into(),
-        panels: vec![with_ref("stick_aileron_rad", "stick_aileron_ref_rad", "lateral stick phi*_ail"), with_ref("stick_elevator_rad", "stick_elevator_ref_rad", "fore-aft stick phi*_ele")],
+        panels: vec![
+            with_ref("stick_aileron_rad", "stick_aileron_ref_rad", "lateral stick phi*_ail"),
+            with_ref("stick_elevator_rad", "stick_elevator_ref_rad", "fore-aft stick phi*_ele"),
+        ],
         size_px,
     };
     let p = dir.join("fig6_stick_angles.png");
@@ -215,7 +206,10 @@ pub fn paper_figures(dir: impl AsRef<Path>, conditions: &[(&str, &Recorder)], de
     }
     let fig7 = FigureSpec {
         title: format!("Utilisation of the most loaded shoulder DOF, r_{} (cf. paper Fig. 7)", best.0),
-        panels: vec![PanelSpec { y_label: "utilisation / %".into(), series: vec![SeriesSpec::new(&format!("r_{}_util_1", best.0), 100.0, &format!("r_{}", best.0))] }],
+        panels: vec![PanelSpec {
+            y_label: "utilisation / %".into(),
+            series: vec![SeriesSpec::new(&format!("r_{}_util_1", best.0), 100.0, &format!("r_{}", best.0))],
+        }],
         size_px: (1100, 450),
     };
     let p = dir.join("fig7_shoulder_utilisation.png");
@@ -226,10 +220,8 @@ pub fn paper_figures(dir: impl AsRef<Path>, conditions: &[(&str, &Recorder)], de
         path: dir.join("fig8_arm_joints.png").display().to_string(),
         message: format!("detail condition {detail_condition} out of range (have {})", conditions.len()),
     })?;
-    let defl: Vec<SeriesSpec> = ARM_DOFS
-        .iter()
-        .map(|d| SeriesSpec { minus: Some(format!("r_{d}_q_rad")), ..SeriesSpec::new(&format!("r_{d}_q_ref_rad"), DEG, d) })
-        .collect();
+    let defl: Vec<SeriesSpec> =
+        ARM_DOFS.iter().map(|d| SeriesSpec { minus: Some(format!("r_{d}_q_rad")), ..SeriesSpec::new(&format!("r_{d}_q_ref_rad"), DEG, d) }).collect();
     let torq: Vec<SeriesSpec> = ARM_DOFS.iter().map(|d| SeriesSpec::new(&format!("r_{d}_tau_Nm"), 1.0, d)).collect();
     let fig8 = FigureSpec {
         title: format!("Right arm joints, condition {} (cf. paper Fig. 8)", detail.0),

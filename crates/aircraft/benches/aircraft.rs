@@ -14,9 +14,7 @@ fn bench(c: &mut Criterion) {
     state.time_s = 0.6;
     wind.advance(0.55, 0.1, &state);
     let mut group = c.benchmark_group("aircraft");
-    group.bench_function("derivatives", |b| {
-        b.iter(|| ac.derivatives(black_box(state.time_s), black_box(&state), black_box(&trim.controls), black_box(&wind)))
-    });
+    group.bench_function("derivatives", |b| b.iter(|| ac.derivatives(black_box(state.time_s), black_box(&state), black_box(&trim.controls), black_box(&wind))));
     group.bench_function("step", |b| b.iter(|| ac.step(black_box(0.01), black_box(&state), black_box(&trim.controls), black_box(&wind))));
     group.finish();
 }

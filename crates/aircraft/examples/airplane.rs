@@ -40,15 +40,7 @@ fn run() -> Result<(), String> {
     for m in &modes {
         let ev = format!("{:+.4} {:+.4}i", m.eigenvalue.re, m.eigenvalue.im);
         let period = m.period_s.map_or("-".to_string(), |p| format!("{p:.2}"));
-        println!(
-            "{:<16} {:>22} {:>10.4} {:>8.4} {:>10.3} {:>9}",
-            m.kind.name(),
-            ev,
-            m.natural_frequency_rad_s,
-            m.damping_ratio,
-            m.time_constant_s,
-            period
-        );
+        println!("{:<16} {:>22} {:>10.4} {:>8.4} {:>10.3} {:>9}", m.kind.name(), ev, m.natural_frequency_rad_s, m.damping_ratio, m.time_constant_s, period);
     }
     if let Some(path) = json_path {
         let report = Report { airframe: &aircraft.airframe.name, trim: &trim, modes: &modes };

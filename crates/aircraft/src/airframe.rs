@@ -220,18 +220,12 @@ impl Airframe {
     /// Read and parse an airframe file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Airframe, AircraftError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| AircraftError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text = std::fs::read_to_string(path).map_err(|e| AircraftError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::parse(&text, &path.display().to_string())
     }
 
     fn parse(text: &str, origin: &str) -> Result<Airframe, AircraftError> {
-        let raw: raw::File = toml::from_str(text).map_err(|e| AircraftError::Parse {
-            origin: origin.to_string(),
-            message: e.to_string(),
-        })?;
+        let raw: raw::File = toml::from_str(text).map_err(|e| AircraftError::Parse { origin: origin.to_string(), message: e.to_string() })?;
         raw.into_si()
     }
 
@@ -251,11 +245,7 @@ impl Airframe {
         let i = &self.mass.inertia_kg_m2;
         for (k, v) in i.iter().enumerate() {
             if !v.is_finite() {
-                return Err(AircraftError::InvalidValue {
-                    field: format!("mass.inertia[{k}]"),
-                    value: *v,
-                    reason: "must be finite".into(),
-                });
+                return Err(AircraftError::InvalidValue { field: format!("mass.inertia[{k}]"), value: *v, reason: "must be finite".into() });
             }
         }
         if i.cholesky().is_none() {
@@ -266,20 +256,39 @@ impl Airframe {
             });
         }
         let coeffs = [
-            self.aero.cd0, self.aero.k_induced, self.aero.cd_alpha, self.aero.cd_de, self.aero.cl0,
-            self.aero.cl_alpha, self.aero.cl_alpha_dot, self.aero.cl_q, self.aero.cl_de, self.aero.cm0,
-            self.aero.cm_alpha, self.aero.cm_alpha_dot, self.aero.cm_q, self.aero.cm_de, self.aero.cy_beta,
-            self.aero.cy_p, self.aero.cy_r, self.aero.cy_da, self.aero.cy_dr, self.aero.cl_beta,
-            self.aero.cl_p, self.aero.cl_r, self.aero.cl_da, self.aero.cl_dr, self.aero.cn_beta,
-            self.aero.cn_p, self.aero.cn_r, self.aero.cn_da, self.aero.cn_dr,
+            self.aero.cd0,
+            self.aero.k_induced,
+            self.aero.cd_alpha,
+            self.aero.cd_de,
+            self.aero.cl0,
+            self.aero.cl_alpha,
+            self.aero.cl_alpha_dot,
+            self.aero.cl_q,
+            self.aero.cl_de,
+            self.aero.cm0,
+            self.aero.cm_alpha,
+            self.aero.cm_alpha_dot,
+            self.aero.cm_q,
+            self.aero.cm_de,
+            self.aero.cy_beta,
+            self.aero.cy_p,
+            self.aero.cy_r,
+            self.aero.cy_da,
+            self.aero.cy_dr,
+            self.aero.cl_beta,
+            self.aero.cl_p,
+            self.aero.cl_r,
+            self.aero.cl_da,
+            self.aero.cl_dr,
+            self.aero.cn_beta,
+            self.aero.cn_p,
+            self.aero.cn_r,
+            self.aero.cn_da,
+            self.aero.cn_dr,
         ];
         for (k, v) in coeffs.iter().enumerate() {
             if !v.is_finite() {
-                return Err(AircraftError::InvalidValue {
-                    field: format!("aero coefficient #{k}"),
-                    value: *v,
-                    reason: "must be finite".into(),
-                });
+                return Err(AircraftError::InvalidValue { field: format!("aero coefficient #{k}"), value: *v, reason: "must be finite".into() });
             }
         }
         let ranges = [
@@ -337,12 +346,7 @@ impl Dim {
             Dim::Length => &[("m", 1.0), ("ft", 0.3048), ("in", 0.0254)],
             Dim::Area => &[("m2", 1.0), ("m^2", 1.0), ("ft2", 0.092_903_04), ("ft^2", 0.092_903_04)],
             Dim::Mass => &[("kg", 1.0), ("slug", 14.593_902_937_206_364), ("lb", 0.453_592_37)],
-            Dim::Inertia => &[
-                ("kg*m2", 1.0),
-                ("kg*m^2", 1.0),
-                ("slug*ft2", 1.355_817_948_331_400_4),
-                ("slug*ft^2", 1.355_817_948_331_400_4),
-            ],
+            Dim::Inertia => &[("kg*m2", 1.0), ("kg*m^2", 1.0), ("slug*ft2", 1.355_817_948_331_400_4), ("slug*ft^2", 1.355_817_948_331_400_4)],
             Dim::Angle => &[("rad", 1.0), ("deg", std::f64::consts::PI / 180.0)],
             Dim::Force => &[("N", 1.0), ("lbf", 4.448_221_615_260_5)],
             Dim::Speed => &[("m/s", 1.0), ("ft/s", 0.3048), ("kt", 1852.0 / 3600.0)],
@@ -385,11 +389,9 @@ mod raw {
         match v {
             toml::Value::Float(x) => Ok(*x),
             toml::Value::Integer(i) => Ok(*i as f64),
-            other => Err(AircraftError::InvalidValue {
-                field: field.into(),
-                value: f64::NAN,
-                reason: format!("expected a number, found {}", other.type_str()),
-            }),
+            other => {
+                Err(AircraftError::InvalidValue { field: field.into(), value: f64::NAN, reason: format!("expected a number, found {}", other.type_str()) })
+            }
         }
     }
 
@@ -398,25 +400,13 @@ mod raw {
             let (value, unit) = match &self.0 {
                 toml::Value::Table(t) => {
                     if let Some(k) = t.keys().find(|k| *k != "value" && *k != "unit") {
-                        return Err(AircraftError::Parse {
-                            origin: field.into(),
-                            message: format!("unknown field `{k}`, expected `value` or `unit`"),
-                        });
+                        return Err(AircraftError::Parse { origin: field.into(), message: format!("unknown field `{k}`, expected `value` or `unit`") });
                     }
-                    let value = t.get("value").ok_or_else(|| AircraftError::Parse {
-                        origin: field.into(),
-                        message: "missing field `value`".into(),
-                    })?;
+                    let value = t.get("value").ok_or_else(|| AircraftError::Parse { origin: field.into(), message: "missing field `value`".into() })?;
                     let unit = match t.get("unit") {
                         None => None,
                         Some(toml::Value::String(u)) => Some(u.as_str()),
-                        Some(other) => {
-                            return Err(AircraftError::BadUnit {
-                                field: field.into(),
-                                unit: other.to_string(),
-                                expected: dim.expected(),
-                            })
-                        }
+                        Some(other) => return Err(AircraftError::BadUnit { field: field.into(), unit: other.to_string(), expected: dim.expected() }),
                     };
                     (number(field, value)?, unit)
                 }
@@ -642,10 +632,7 @@ mod raw {
                     rudder: self.limits.rudder.si("limits.rudder", Dim::Angle)?,
                     thrust,
                 },
-                hinge: HingeData {
-                    elevator: self.hinge.elevator.si("elevator", hinge_per)?,
-                    aileron: self.hinge.aileron.si("aileron", hinge_per)?,
-                },
+                hinge: HingeData { elevator: self.hinge.elevator.si("elevator", hinge_per)?, aileron: self.hinge.aileron.si("aileron", hinge_per)? },
             };
             airframe.validate()?;
             Ok(airframe)

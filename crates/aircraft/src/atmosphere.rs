@@ -75,11 +75,7 @@ impl Atmosphere {
     /// Errors with [`AircraftError::AltitudeOutOfRange`] outside [−1 km, 20 km] or for NaN.
     pub fn at(&self, altitude_m: f64) -> Result<AirState, AircraftError> {
         if !(Self::MIN_ALTITUDE_M..=Self::MAX_ALTITUDE_M).contains(&altitude_m) {
-            return Err(AircraftError::AltitudeOutOfRange {
-                altitude_m,
-                min_m: Self::MIN_ALTITUDE_M,
-                max_m: Self::MAX_ALTITUDE_M,
-            });
+            return Err(AircraftError::AltitudeOutOfRange { altitude_m, min_m: Self::MIN_ALTITUDE_M, max_m: Self::MAX_ALTITUDE_M });
         }
         let exponent = G0 / (LAPSE_K_PER_M * R_AIR);
         let (t_isa, p) = if altitude_m <= TROPOPAUSE_M {
@@ -91,12 +87,7 @@ impl Atmosphere {
             (t11, p11 * (-G0 * (altitude_m - TROPOPAUSE_M) / (R_AIR * t11)).exp())
         };
         let t = t_isa + self.temperature_offset_k;
-        Ok(AirState {
-            temperature_k: t,
-            pressure_pa: p,
-            density_kg_m3: p / (R_AIR * t),
-            speed_of_sound_mps: (GAMMA_AIR * R_AIR * t).sqrt(),
-        })
+        Ok(AirState { temperature_k: t, pressure_pa: p, density_kg_m3: p / (R_AIR * t), speed_of_sound_mps: (GAMMA_AIR * R_AIR * t).sqrt() })
     }
 }
 

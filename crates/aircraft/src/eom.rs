@@ -56,13 +56,7 @@ pub struct AircraftState {
 impl AircraftState {
     /// A state from Euler angles (φ, θ, ψ) in rad.
     pub fn from_euler(time_s: f64, position_ned: Vector3<f64>, euler: [f64; 3], velocity_body: Vector3<f64>, omega_body: Vector3<f64>) -> Self {
-        Self {
-            time_s,
-            position_ned,
-            attitude: UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]),
-            velocity_body,
-            omega_body,
-        }
+        Self { time_s, position_ned, attitude: UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]), velocity_body, omega_body }
     }
 
     /// Euler angles `[φ, θ, ψ]` (rad): roll, pitch, yaw (ZYX).
@@ -255,14 +249,7 @@ impl Aircraft {
         let velocity_dot_body = force / m - coriolis;
         let omega_dot_body = self.inertia_inv * (moment - w.cross(&(inertia * w)));
         let attitude_dot = q_nb.quaternion() * Quaternion::from_parts(0.0, *w) * 0.5;
-        Ok(StateDerivative {
-            position_dot_ned: q_nb * v,
-            attitude_dot,
-            velocity_dot_body,
-            omega_dot_body,
-            alpha_dot_rad_s: alpha_dot,
-            air: air_out,
-        })
+        Ok(StateDerivative { position_dot_ned: q_nb * v, attitude_dot, velocity_dot_body, omega_dot_body, alpha_dot_rad_s: alpha_dot, air: air_out })
     }
 
     /// One classical Runge–Kutta (RK4) step of length `dt` (s) from `state` (at
@@ -282,17 +269,13 @@ impl Aircraft {
         let s4 = advance(state, &k3, dt);
         let k4 = self.derivatives(t + dt, &s4, controls, wind)?;
         let h = dt / 6.0;
-        let q = state.attitude.quaternion()
-            + (k1.attitude_dot + k2.attitude_dot * 2.0 + k3.attitude_dot * 2.0 + k4.attitude_dot) * h;
+        let q = state.attitude.quaternion() + (k1.attitude_dot + k2.attitude_dot * 2.0 + k3.attitude_dot * 2.0 + k4.attitude_dot) * h;
         Ok(AircraftState {
             time_s: t + dt,
-            position_ned: state.position_ned
-                + (k1.position_dot_ned + 2.0 * k2.position_dot_ned + 2.0 * k3.position_dot_ned + k4.position_dot_ned) * h,
+            position_ned: state.position_ned + (k1.position_dot_ned + 2.0 * k2.position_dot_ned + 2.0 * k3.position_dot_ned + k4.position_dot_ned) * h,
             attitude: UnitQuaternion::new_normalize(q),
-            velocity_body: state.velocity_body
-                + (k1.velocity_dot_body + 2.0 * k2.velocity_dot_body + 2.0 * k3.velocity_dot_body + k4.velocity_dot_body) * h,
-            omega_body: state.omega_body
-                + (k1.omega_dot_body + 2.0 * k2.omega_dot_body + 2.0 * k3.omega_dot_body + k4.omega_dot_body) * h,
+            velocity_body: state.velocity_body + (k1.velocity_dot_body + 2.0 * k2.velocity_dot_body + 2.0 * k3.velocity_dot_body + k4.velocity_dot_body) * h,
+            omega_body: state.omega_body + (k1.omega_dot_body + 2.0 * k2.omega_dot_body + 2.0 * k3.omega_dot_body + k4.omega_dot_body) * h,
         })
     }
 

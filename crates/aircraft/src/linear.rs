@@ -38,10 +38,8 @@ pub type StateMatrix = SMatrix<f64, NX, NX>;
 /// Input matrix type.
 pub type InputMatrix = SMatrix<f64, NX, NU>;
 /// Names of the linear states (with units).
-pub const STATE_NAMES: [&str; NX] = [
-    "u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)", "phi (rad)", "theta (rad)", "psi (rad)", "north (m)",
-    "east (m)", "down (m)",
-];
+pub const STATE_NAMES: [&str; NX] =
+    ["u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)", "phi (rad)", "theta (rad)", "psi (rad)", "north (m)", "east (m)", "down (m)"];
 /// Names of the inputs (with units).
 pub const INPUT_NAMES: [&str; NU] = ["aileron (rad)", "elevator (rad)", "rudder (rad)", "thrust (N)"];
 

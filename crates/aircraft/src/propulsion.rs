@@ -11,8 +11,5 @@ use nalgebra::Vector3;
 
 /// Propulsive force (N) and moment (N·m) in body axes for thrust `thrust_n`.
 pub fn propulsion_loads(propulsion: &Propulsion, thrust_n: f64) -> (Vector3<f64>, Vector3<f64>) {
-    (
-        Vector3::new(thrust_n, 0.0, 0.0),
-        Vector3::new(propulsion.torque_sign * propulsion.torque_coefficient_m * thrust_n, 0.0, 0.0),
-    )
+    (Vector3::new(thrust_n, 0.0, 0.0), Vector3::new(propulsion.torque_sign * propulsion.torque_coefficient_m * thrust_n, 0.0, 0.0))
 }

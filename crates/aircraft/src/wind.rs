@@ -33,9 +33,9 @@
 use crate::eom::AircraftState;
 use crate::error::AircraftError;
 use nalgebra::{UnitQuaternion, Vector3};
+use rand::Rng;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
-use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -298,9 +298,7 @@ impl Wind {
         let bad = |v: &Vector3<f64>| v.iter().any(|x| !x.is_finite());
         match self {
             Wind::Constant(w) if bad(w) => Err(AircraftError::InvalidWind(format!("constant wind {w:?} is not finite"))),
-            Wind::Gust(g) if bad(&g.direction) || !g.amplitude_mps.is_finite() => {
-                Err(AircraftError::InvalidWind("gust parameters are not finite".into()))
-            }
+            Wind::Gust(g) if bad(&g.direction) || !g.amplitude_mps.is_finite() => Err(AircraftError::InvalidWind("gust parameters are not finite".into())),
             _ => Ok(()),
         }
     }

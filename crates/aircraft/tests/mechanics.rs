@@ -9,12 +9,7 @@ fn bare(gravity: bool) -> Aircraft {
     // A product of inertia so that all terms of eq. (13) matter.
     af.mass.inertia_kg_m2[(0, 2)] = -150.0;
     af.mass.inertia_kg_m2[(2, 0)] = -150.0;
-    Aircraft::new(af).expect("valid").with_options(ModelOptions {
-        aerodynamics: false,
-        propulsion: false,
-        gravity,
-        ..ModelOptions::default()
-    })
+    Aircraft::new(af).expect("valid").with_options(ModelOptions { aerodynamics: false, propulsion: false, gravity, ..ModelOptions::default() })
 }
 
 #[test]

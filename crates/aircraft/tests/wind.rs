@@ -39,7 +39,8 @@ fn gust_vector_has_the_normalised_direction_and_frozen_body_frame() {
     // Body frame: frozen at onset with the attitude then (rolled 90°: body y = NED down).
     let mut s_rolled = s;
     s_rolled.attitude = UnitQuaternion::from_euler_angles(PI / 2.0, 0.0, 0.0);
-    let mut body = Wind::Gust(OneMinusCosineGust::new(28.0, 0.5, 0.5, Vector3::new(0.0, 1.0, 0.0), GustFrame::BodyFrozenAtOnset { frozen: None }).expect("valid"));
+    let mut body =
+        Wind::Gust(OneMinusCosineGust::new(28.0, 0.5, 0.5, Vector3::new(0.0, 1.0, 0.0), GustFrame::BodyFrozenAtOnset { frozen: None }).expect("valid"));
     body.advance(0.0, 0.01, &s_rolled); // before onset: nothing frozen
     if let Wind::Gust(g) = &body {
         assert!(matches!(g.frame, GustFrame::BodyFrozenAtOnset { frozen: None }));

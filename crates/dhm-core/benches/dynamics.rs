@@ -14,7 +14,13 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model, frame: FrameId) {
     let n = model.nv();
     let mut r = |s: f64| DVec::from_fn(n, |_, _| rng.random_range(-s..s));
     let (q, v, a, tau) = (r(1.0), r(1.0), r(1.0), r(10.0));
-    let base = BaseMotion::from_specific_force(Default::default(), Vec3::new(0.1, 0.2, 0.3), Vec3::new(60.0, 0.0, 0.0), Vec3::new(0.5, 0.1, 0.0), Vec3::new(0.3, 2.0, 9.81));
+    let base = BaseMotion::from_specific_force(
+        Default::default(),
+        Vec3::new(0.1, 0.2, 0.3),
+        Vec3::new(60.0, 0.0, 0.0),
+        Vec3::new(0.5, 0.1, 0.0),
+        Vec3::new(0.3, 2.0, 9.81),
+    );
     let mut data = model.make_data();
     let mut g = c.benchmark_group(format!("dynamics/{label}"));
     g.bench_function("rnea", |b| b.iter(|| algo::rnea(model, &mut data, &base, black_box(&q), &v, &a, None).map(|t| t[0])));
@@ -22,7 +28,8 @@ fn bench_model(c: &mut Criterion, label: &str, model: &Model, frame: FrameId) {
     g.bench_function("crba", |b| b.iter(|| algo::crba(model, &mut data, black_box(&q)).map(|m| m[(0, 0)])));
     g.bench_function("fk_jacobian", |b| {
         b.iter(|| {
-            algo::forward_kinematics(model, &mut data, &base, black_box(&q)).map(|_| algo::frame_jacobian(model, &mut data, frame, ReferenceFrame::LocalWorldAligned)[(0, 0)])
+            algo::forward_kinematics(model, &mut data, &base, black_box(&q))
+                .map(|_| algo::frame_jacobian(model, &mut data, frame, ReferenceFrame::LocalWorldAligned)[(0, 0)])
         })
     });
     g.finish();

@@ -11,7 +11,9 @@ use dhm_core::{BaseMotion, Human, Integrator};
 fn bench(c: &mut Criterion) {
     let g = Vec3::new(0.0, 0.0, -9.81);
     let mut group = c.benchmark_group("human");
-    for (name, ik_every, integrator) in [("step_ik_every_step", 1, Integrator::Rk4), ("step_ik_every_10", 10, Integrator::Rk4), ("step_ik_every_step_euler", 1, Integrator::SemiImplicitEuler)] {
+    for (name, ik_every, integrator) in
+        [("step_ik_every_step", 1, Integrator::Rk4), ("step_ik_every_10", 10, Integrator::Rk4), ("step_ik_every_step_euler", 1, Integrator::SemiImplicitEuler)]
+    {
         let mut h = Human::builtin().expect("the built-in human builds");
         h.set_ik_every(ik_every);
         h.set_integrator(integrator);
@@ -26,7 +28,8 @@ fn bench(c: &mut Criterion) {
                 k += 1;
                 // 2 cm circle at 0.5 Hz: a slowly moving stick.
                 let phase = k as f64 * 1e-3 * std::f64::consts::PI;
-                targets[0] = Some(SpatialTransform { translation: centre.translation + Vec3::new(0.0, 0.02 * phase.sin(), 0.02 * (phase.cos() - 1.0)), ..centre });
+                targets[0] =
+                    Some(SpatialTransform { translation: centre.translation + Vec3::new(0.0, 0.02 * phase.sin(), 0.02 * (phase.cos() - 1.0)), ..centre });
                 h.step(1e-3, &seat, &targets, &[]).map(|o| o.tau[0])
             })
         });

@@ -210,7 +210,7 @@ const B_POS: usize = 0; // 3
 const B_QUAT: usize = 3; // 4 (xyzw)
 const B_TWIST: usize = 7; // 6
 const B_ACC: usize = 13; // 6
-// 19..25: the tip wrench filter (6).
+                         // 19..25: the tip wrench filter (6).
 const B_KA: usize = 25; // 49, row-major
 const B_DA: usize = 74; // 49
 const B_R: usize = 123; // 7
@@ -268,7 +268,8 @@ impl Human {
         let ik = if data.ik.is_empty() {
             IkSettings::default()
         } else {
-            IkSettings::from_toml_str(&toml::to_string(&data.ik).map_err(|e| HumanError::Toml(e.to_string()))?).map_err(|source| HumanError::Ik { limb: Limb::RightArm, source })?
+            IkSettings::from_toml_str(&toml::to_string(&data.ik).map_err(|e| HumanError::Toml(e.to_string()))?)
+                .map_err(|source| HumanError::Ik { limb: Limb::RightArm, source })?
         };
         Self::new(hm, params, ik)
     }
@@ -295,7 +296,11 @@ impl Human {
         // distance measured on the model, the other dimensions of `TorsoPrism::default_for`
         // (a 50th-percentile male) scaled with stature.
         let zero = DVec::zeros(nv);
-        algo::forward_kinematics(&model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &zero).map_err(|e| HumanError::Dim { what: e.what, expected: e.expected, got: e.got })?;
+        algo::forward_kinematics(&model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &zero).map_err(|e| HumanError::Dim {
+            what: e.what,
+            expected: e.expected,
+            got: e.got,
+        })?;
         algo::update_frame_placements(&model, &mut data);
         let shoulder = |n: &str| model.frame_id(n).map(|f| data.world_from_frame[f.0].translation);
         let shoulder_distance = (shoulder("r_shoulder")? - shoulder("l_shoulder")?).norm();
@@ -334,7 +339,16 @@ impl Human {
                     dd[j] = c;
                 }
             }
-            let gains = LimbGains { k: kk, d: dd, q_p: kk * params.learning_p, q_d: dd * params.learning_d, kappa: params.kappa_s, a: params.forgetting_a, b: params.forgetting_b, max_ratio: params.max_adaptive_ratio };
+            let gains = LimbGains {
+                k: kk,
+                d: dd,
+                q_p: kk * params.learning_p,
+                q_d: dd * params.learning_d,
+                kappa: params.kappa_s,
+                a: params.forgetting_a,
+                b: params.forgetting_b,
+                max_ratio: params.max_adaptive_ratio,
+            };
             let sub_nb = sub.model.num_bodies();
             limb_dofs.extend_from_slice(&chain.dofs);
             limbs.push(LimbCtl {
@@ -532,7 +546,13 @@ impl Human {
     /// Advances by `dt` [s]. `targets[k]` is the `seat_from_tip` pose wanted for limb k (in
     /// [`Limb`] order), `None` to keep the last one; `wrenches` act on the skeleton. Returns the
     /// outputs at the start of the step.
-    pub fn step(&mut self, dt: Real, seat: &BaseMotion, targets: &[Option<SpatialTransform>; 4], wrenches: &[ExternalWrench]) -> Result<&HumanOutputs, HumanError> {
+    pub fn step(
+        &mut self,
+        dt: Real,
+        seat: &BaseMotion,
+        targets: &[Option<SpatialTransform>; 4],
+        wrenches: &[ExternalWrench],
+    ) -> Result<&HumanOutputs, HumanError> {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(HumanError::Param { key: "dt", why: format!("must be finite and > 0, got {dt}") });
         }
@@ -550,7 +570,10 @@ impl Human {
                 let r = &t.rotation;
                 let err = (r.transpose() * r - crate::math::Mat3::identity()).amax();
                 if err > 1e-6 || r.determinant() < 0.0 {
-                    return Err(HumanError::Param { key: "target", why: format!("the rotation of {limb:?}'s target is not a proper rotation (|RᵀR − I| = {err:e})") });
+                    return Err(HumanError::Param {
+                        key: "target",
+                        why: format!("the rotation of {limb:?}'s target is not a proper rotation (|RᵀR − I| = {err:e})"),
+                    });
                 }
             }
         }
@@ -746,7 +769,8 @@ impl Human {
                 l.v7[j] = qdref[j];
                 l.a7[j] = qddref[j];
             }
-            algo::forward_kinematics(&l.sub.model, &mut l.sub_data, &BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f }, &l.q7).map_err(dim)?;
+            algo::forward_kinematics(&l.sub.model, &mut l.sub_data, &BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f }, &l.q7)
+                .map_err(dim)?;
             let base_from_tip_body_ref = l.sub_data.world_from_body[l.tip_body_sub.0];
             let tip_ref = base_from_tip_body_ref.transform_point(&l.tip_in_body.translation);
             let w_about_base = SpatialTransform::from_translation(tip_ref).act_force(&w_f);
@@ -831,7 +855,13 @@ impl Human {
         }
         // Passive joint limits (not subject to the muscle torque limits), then forward dynamics.
         for d in 0..nv {
-            let over = if q[d] > self.q_max[d] { q[d] - self.q_max[d] } else if q[d] < self.q_min[d] { q[d] - self.q_min[d] } else { 0.0 };
+            let over = if q[d] > self.q_max[d] {
+                q[d] - self.q_max[d]
+            } else if q[d] < self.q_min[d] {
+                q[d] - self.q_min[d]
+            } else {
+                0.0
+            };
             let passive = if over != 0.0 { -self.passive_k[d] * over - self.passive_d[d] * v[d] } else { 0.0 };
             self.tau_total[d] = self.tau[d] + passive;
             if capture {

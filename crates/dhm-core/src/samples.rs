@@ -46,14 +46,30 @@ pub fn arm7() -> Model {
     let lim = |j: Joint, lo: Real, hi: Real, tmin: Real, tmax: Real| j.with_position_limits(lo.to_radians(), hi.to_radians()).with_torque_limits(tmin, tmax);
     let t = SpatialTransform::from_translation;
     let z = Vec3::zeros();
-    let s1 = b.add_body("r_shoulder_1", None, lim(Joint::revolute("r_shoulder_flex", t(z), -Vec3::y()), -60.0, 180.0, -90.0, 70.0), Inertia::zero()).expect("ok");
-    let s2 = b.add_body("r_shoulder_2", Some(s1), lim(Joint::revolute("r_shoulder_abd", t(z), -Vec3::x()), -45.0, 180.0, -48.0, 24.0), Inertia::zero()).expect("ok");
+    let s1 =
+        b.add_body("r_shoulder_1", None, lim(Joint::revolute("r_shoulder_flex", t(z), -Vec3::y()), -60.0, 180.0, -90.0, 70.0), Inertia::zero()).expect("ok");
+    let s2 =
+        b.add_body("r_shoulder_2", Some(s1), lim(Joint::revolute("r_shoulder_abd", t(z), -Vec3::x()), -45.0, 180.0, -48.0, 24.0), Inertia::zero()).expect("ok");
     let ua = Inertia::new(2.17, Vec3::new(0.0, 0.0, -0.1634), Mat3::from_diagonal(&Vec3::new(0.0141, 0.0126, 0.00434)));
     let s3 = b.add_body("r_upper_arm", Some(s2), lim(Joint::revolute("r_shoulder_rot", t(z), Vec3::z()), -90.0, 70.0, -30.0, 40.0), ua).expect("ok");
-    let el = b.add_body("r_elbow", Some(s3), lim(Joint::revolute("r_elbow_flex", t(Vec3::new(0.0, 0.0, -0.2832)), -Vec3::y()), 0.0, 145.0, -54.0, 62.0), Inertia::zero()).expect("ok");
+    let el = b
+        .add_body(
+            "r_elbow",
+            Some(s3),
+            lim(Joint::revolute("r_elbow_flex", t(Vec3::new(0.0, 0.0, -0.2832)), -Vec3::y()), 0.0, 145.0, -54.0, 62.0),
+            Inertia::zero(),
+        )
+        .expect("ok");
     let fa = Inertia::new(1.30, Vec3::new(0.0, 0.0, -0.1236), Mat3::from_diagonal(&Vec3::new(0.0072, 0.0066, 0.00139)));
     let fr = b.add_body("r_forearm", Some(el), lim(Joint::revolute("r_forearm_pro", t(z), Vec3::z()), -85.0, 80.0, -3.4, 3.4), fa).expect("ok");
-    let w1 = b.add_body("r_wrist_1", Some(fr), lim(Joint::revolute("r_wrist_flex", t(Vec3::new(0.0, 0.0, -0.2703)), Vec3::x()), -70.0, 80.0, -7.1, 12.2), Inertia::zero()).expect("ok");
+    let w1 = b
+        .add_body(
+            "r_wrist_1",
+            Some(fr),
+            lim(Joint::revolute("r_wrist_flex", t(Vec3::new(0.0, 0.0, -0.2703)), Vec3::x()), -70.0, 80.0, -7.1, 12.2),
+            Inertia::zero(),
+        )
+        .expect("ok");
     let ha = Inertia::new(0.49, Vec3::new(0.0, 0.0, -0.0685), Mat3::from_diagonal(&Vec3::new(0.0014, 0.0010, 0.00059)));
     let h = b.add_body("r_hand", Some(w1), lim(Joint::revolute("r_wrist_dev", t(z), -Vec3::y()), -40.0, 20.0, -9.5, 11.0), ha).expect("ok");
     b.add_frame("r_grip", h, t(Vec3::new(0.0, 0.01, -0.08))).expect("ok");

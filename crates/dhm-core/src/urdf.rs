@@ -469,7 +469,9 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
     }
     if let Some(d) = n.children().find(|c| c.tag_name().namespace() == Some(DHM_NS) && c.tag_name().name() == "limits") {
         let w = format!("{what} <dhm:limits>");
-        for (attr, slot) in [("q_min", &mut l.q_min), ("q_max", &mut l.q_max), ("tau_min", &mut l.tau_min), ("tau_max", &mut l.tau_max), ("velocity", &mut l.velocity)] {
+        for (attr, slot) in
+            [("q_min", &mut l.q_min), ("q_max", &mut l.q_max), ("tau_min", &mut l.tau_min), ("tau_max", &mut l.tau_max), ("velocity", &mut l.velocity)]
+        {
             if let Some(v) = cx.attr_num(&w, d, attr)? {
                 *slot = v;
             }

@@ -443,7 +443,8 @@ fn human_energy_drift(dt: Real, secs: Real) -> (Real, Real) {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut q = rand_vec(&mut rng, model.nv(), 1.0);
     let mut v = rand_vec(&mut rng, model.nv(), 1.0);
-    let mut energy = |q: &DVec, v: &DVec| algo::kinetic_energy(&model, &mut data, &base, q, v).unwrap() + algo::potential_energy(&model, &mut data, &base, q, &G).unwrap();
+    let mut energy =
+        |q: &DVec, v: &DVec| algo::kinetic_energy(&model, &mut data, &base, q, v).unwrap() + algo::potential_energy(&model, &mut data, &base, q, &G).unwrap();
     let e0 = energy(&q, &v);
     let mut data2 = model.make_data();
     let mut drift: Real = 0.0;

@@ -43,7 +43,22 @@ fn has_34_dofs_in_convention_order() {
         assert_eq!(h.model.frame(chain.tip_frame).name, chain.limb.tip_frame_name());
         assert_eq!(h.model.frame(chain.base_frame).name, chain.limb.base_frame_name());
     }
-    for f in ["r_grip", "l_grip", "r_sole", "l_sole", "head", "r_shoulder", "l_shoulder", "r_hip", "l_hip", "r_elbow", "l_elbow", "r_wrist", "l_wrist", "thorax_centre"] {
+    for f in [
+        "r_grip",
+        "l_grip",
+        "r_sole",
+        "l_sole",
+        "head",
+        "r_shoulder",
+        "l_shoulder",
+        "r_hip",
+        "l_hip",
+        "r_elbow",
+        "l_elbow",
+        "r_wrist",
+        "l_wrist",
+        "thorax_centre",
+    ] {
         h.model.frame_id(f).expect(f);
     }
     assert_eq!(h.limb(Limb::LeftLeg).limb, Limb::LeftLeg);

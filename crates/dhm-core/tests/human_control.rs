@@ -246,7 +246,13 @@ fn reduced_strength_saturates_under_a_load_full_strength_holds() {
 fn restored_state_reproduces_the_run_bit_for_bit() {
     let mut h = human(ControlParams::default());
     let targets = rest_targets(&mut h);
-    let seat = BaseMotion::from_specific_force(SpatialTransform::identity(), Vec3::new(0.1, -0.2, 0.05), Vec3::new(60.0, 0.0, 0.0), Vec3::new(1.0, 0.5, 0.0), Vec3::new(0.5, 3.0, 9.81));
+    let seat = BaseMotion::from_specific_force(
+        SpatialTransform::identity(),
+        Vec3::new(0.1, -0.2, 0.05),
+        Vec3::new(60.0, 0.0, 0.0),
+        Vec3::new(1.0, 0.5, 0.0),
+        Vec3::new(0.5, 3.0, 9.81),
+    );
     for _ in 0..100 {
         h.step(DT, &seat, &targets, &[]).unwrap();
     }

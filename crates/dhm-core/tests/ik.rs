@@ -272,7 +272,10 @@ fn natural_posture_follows_stm_and_mirrors() {
         worst_raw = worst_raw.max(raw);
         assert!(raw < 0.10, "elbow {raw} m from the STM elbow");
         // Mirrored target → mirrored posture: equal joint angles, mirrored elbow.
-        let mt = IkTarget { position: Vec3::new(t.position.x, -t.position.y, t.position.z), orientation: nalgebra::Quaternion::new(t.orientation.w, -t.orientation.i, t.orientation.j, -t.orientation.k) };
+        let mt = IkTarget {
+            position: Vec3::new(t.position.x, -t.position.y, t.position.z),
+            orientation: nalgebra::Quaternion::new(t.orientation.w, -t.orientation.i, t.orientation.j, -t.orientation.k),
+        };
         let rl = left.solve(&mt, Some(&start)).unwrap();
         assert_eq!(rl.status, IkStatus::Converged);
         assert!((rl.q - r.q).amax() < 2e-3, "left {:?} vs right {:?}", rl.q, r.q);
@@ -490,7 +493,6 @@ fn solve_in_world_matches_base_frame() {
 fn v7(a: [Real; 7]) -> Vec7 {
     Vec7::from_column_slice(&a)
 }
-
 
 #[test]
 fn human_limbs_reach_random_targets() {

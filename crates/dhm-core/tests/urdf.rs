@@ -133,7 +133,8 @@ fn err(xml: &str) -> UrdfError {
 fn bad_urdf_gives_typed_errors() {
     let e = err("<robot name=\"t\"><link name=\"a\"></robot>");
     assert!(matches!(e, UrdfError::Xml(_)) && e.to_string().contains("1:"), "{e}");
-    let e = err("<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+    let e =
+        err("<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
     assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "slide" && joint_type == "prismatic"), "{e}");
     assert!(e.to_string().contains("unsupported"));
     let e = err("<robot><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"nowhere\"/></joint></robot>");

@@ -16,12 +16,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVe
 /// Potential energy [J] in gravity `gravity_in_world` [m/s²], zero at the world origin.
 pub fn potential_energy(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, gravity_in_world: &Vec3) -> Result<Real, DimError> {
     super::forward_kinematics(model, data, base, q)?;
-    Ok(model
-        .bodies()
-        .iter()
-        .zip(&data.world_from_body)
-        .map(|(b, x)| -b.inertia.mass * gravity_in_world.dot(&x.transform_point(&b.inertia.com)))
-        .sum())
+    Ok(model.bodies().iter().zip(&data.world_from_body).map(|(b, x)| -b.inertia.mass * gravity_in_world.dot(&x.transform_point(&b.inertia.com))).sum())
 }
 
 /// Centre of mass of the whole model in the world [m], and the total mass [kg].

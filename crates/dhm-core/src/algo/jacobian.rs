@@ -11,8 +11,8 @@
 //! Requires [`forward_kinematics`](super::forward_kinematics) at the same q first.
 
 use super::joint_axis;
-use crate::model::{Data, FrameId, Model};
 use crate::math::Vec3;
+use crate::model::{Data, FrameId, Model};
 
 /// In which frame a Jacobian is expressed (Pinocchio's `ReferenceFrame`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -19,7 +19,15 @@ pub fn rnea<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, 
 }
 
 /// RNEA with `a = 0` when `a` is `None` (nonlinear effects), without allocating a zero vector.
-pub(crate) fn rnea_impl<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: Option<&DVec>, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
+pub(crate) fn rnea_impl<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    base: &BaseMotion,
+    q: &DVec,
+    v: &DVec,
+    a: Option<&DVec>,
+    fext: Option<&[Force]>,
+) -> Result<&'a DVec, DimError> {
     check_q(model, q)?;
     check_v(model, "v", v)?;
     check_fext(model, fext)?;

@@ -276,7 +276,9 @@ impl BodyData {
         ] {
             positive(k, v.value)?;
         }
-        for (k, v) in [("geometry.heel_behind_ankle_pct_foot", &self.geometry.heel_behind_ankle_pct_foot), ("geometry.eye_forward_mm", &self.geometry.eye_forward_mm)] {
+        for (k, v) in
+            [("geometry.heel_behind_ankle_pct_foot", &self.geometry.heel_behind_ankle_pct_foot), ("geometry.eye_forward_mm", &self.geometry.eye_forward_mm)]
+        {
             if !v.value.is_finite() {
                 return Err(invalid(k, format!("must be finite, got {}", v.value)));
             }

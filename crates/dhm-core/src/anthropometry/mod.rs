@@ -114,7 +114,10 @@
 
 mod data;
 
-pub use data::{is_dof_name, BodyData, DeLevaReference, DinData, GeometryData, JointData, PostureData, Postures, Range, SegmentData, Sex, Sourced, SubjectData, BUILTIN_MALE_TOML, JOINT_NAMES, SEGMENT_NAMES};
+pub use data::{
+    is_dof_name, BodyData, DeLevaReference, DinData, GeometryData, JointData, PostureData, Postures, Range, SegmentData, Sex, Sourced, SubjectData,
+    BUILTIN_MALE_TOML, JOINT_NAMES, SEGMENT_NAMES,
+};
 
 use crate::error::ModelError;
 use crate::math::{DVec, Mat3, Real, Vec3};
@@ -292,10 +295,16 @@ impl HumanModel {
         let pct_sum: Real = SEGMENT_NAMES.iter().enumerate().map(|(i, n)| data.segments[*n].mass_pct * if i < 4 { 1.0 } else { 2.0 }).sum();
         let seg = |name: &str, len_scale: Real| -> Result<Seg, ModelError> {
             let d = data.segment(name)?;
-            Ok(Seg { mass: d.mass_pct / pct_sum * m_total, len: d.length_mm / 1000.0 * len_scale, com_frac: d.com_pct / 100.0, r: Vec3::new(d.r_sag_pct, d.r_trans_pct, d.r_long_pct) / 100.0 })
+            Ok(Seg {
+                mass: d.mass_pct / pct_sum * m_total,
+                len: d.length_mm / 1000.0 * len_scale,
+                com_frac: d.com_pct / 100.0,
+                r: Vec3::new(d.r_sag_pct, d.r_trans_pct, d.r_long_pct) / 100.0,
+            })
         };
         let g = &data.geometry;
-        let (upper_arm, forearm, hand, thigh, shank, foot) = (seg("upper_arm", s)?, seg("forearm", s)?, seg("hand", s)?, seg("thigh", s)?, seg("shank", s)?, seg("foot", s)?);
+        let (upper_arm, forearm, hand, thigh, shank, foot) =
+            (seg("upper_arm", s)?, seg("forearm", s)?, seg("hand", s)?, seg("thigh", s)?, seg("shank", s)?, seg("foot", s)?);
         let ankle_h = g.ankle_height_pct_stature.value / 100.0 * h;
         // Column MIDH → vertex, and its scale factor k against de Leva's landmark heights.
         let column = h - ankle_h - thigh.len - shank.len;
@@ -315,7 +324,10 @@ impl HumanModel {
         }
         let seat_to_hip = data.din.sitting_height_mm.value / 1000.0 * din_scale - column;
         if seat_to_hip.is_nan() || seat_to_hip <= 0.0 {
-            return Err(ModelError::Invalid { what: "din.sitting_height_mm".into(), why: format!("leaves no room between the seat and the hip joints ({seat_to_hip:.3} m)") });
+            return Err(ModelError::Invalid {
+                what: "din.sitting_height_mm".into(),
+                why: format!("leaves no room between the seat and the hip joints ({seat_to_hip:.3} m)"),
+            });
         }
         let eye_down = (data.din.stature_mm.value - data.din.eye_height_mm.value) / 1000.0 * din_scale;
         let grip_beyond_wrist = data.din.elbow_grip_mm.value / 1000.0 * din_scale - forearm.len;
@@ -340,7 +352,9 @@ impl HumanModel {
         let zero = Inertia::zero();
         let mut b = ModelBuilder::new(data.name.clone());
         let mut segments = Vec::new();
-        let mut info = |name: &str, body: BodyId, sg: &Seg, com: Vec3| segments.push(SegmentInfo { name: name.into(), body, mass_kg: sg.mass, length_m: sg.len, com_in_body: com });
+        let mut info = |name: &str, body: BodyId, sg: &Seg, com: Vec3| {
+            segments.push(SegmentInfo { name: name.into(), body, mass_kg: sg.mass, length_m: sg.len, com_in_body: com })
+        };
 
         // Pelvis = lower trunk (OMPH → MIDH, origin OMPH above).
         let pelvis_com = Vec3::new(0.0, 0.0, omph - lpt.com_frac * lpt.len);
@@ -427,7 +441,13 @@ impl HumanModel {
             for (d, n) in dofs.iter_mut().zip(&names) {
                 *d = model.dof_index(n)?;
             }
-            chains.push(LimbChain { limb, root_body: model.body_id(&limb.root_body_name())?, tip_frame: model.frame_id(&limb.tip_frame_name())?, base_frame: model.frame_id(&limb.base_frame_name())?, dofs });
+            chains.push(LimbChain {
+                limb,
+                root_body: model.body_id(&limb.root_body_name())?,
+                tip_frame: model.frame_id(&limb.tip_frame_name())?,
+                base_frame: model.frame_id(&limb.base_frame_name())?,
+                dofs,
+            });
         }
         let limbs: [LimbChain; 4] = chains.try_into().map_err(|_| ModelError::Invalid { what: "limbs".into(), why: "expected four limb chains".into() })?;
         Ok(HumanModel { model, subject: *subject, q_seated, seat_to_hip_m: seat_to_hip, limbs, segments })

@@ -106,7 +106,11 @@ pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: 
 pub fn limit_torque(tau: Real, lo: Real, hi: Real) -> (Real, Real) {
     let t = tau.clamp(lo, hi);
     let util = if t >= 0.0 {
-        if hi > 0.0 { t / hi } else { 0.0 }
+        if hi > 0.0 {
+            t / hi
+        } else {
+            0.0
+        }
     } else if lo < 0.0 {
         t / -lo
     } else {

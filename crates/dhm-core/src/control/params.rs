@@ -93,13 +93,31 @@ impl Default for ControlParams {
 impl ControlParams {
     /// Checks signs and finiteness; returns the name of the first bad field and why.
     pub fn validate(&self) -> Result<(), (&'static str, String)> {
-        let nonneg = [("reaction_time_s", self.reaction_time_s), ("kappa_s", self.kappa_s), ("learning_p", self.learning_p), ("learning_d", self.learning_d), ("forgetting_b", self.forgetting_b), ("damping_ratio", self.damping_ratio), ("posture_damping_ratio", self.posture_damping_ratio)];
+        let nonneg = [
+            ("reaction_time_s", self.reaction_time_s),
+            ("kappa_s", self.kappa_s),
+            ("learning_p", self.learning_p),
+            ("learning_d", self.learning_d),
+            ("forgetting_b", self.forgetting_b),
+            ("damping_ratio", self.damping_ratio),
+            ("posture_damping_ratio", self.posture_damping_ratio),
+        ];
         for (k, v) in nonneg {
             if !(v.is_finite() && v >= 0.0) {
                 return Err((k, format!("must be finite and ≥ 0, got {v}")));
             }
         }
-        let pos = [("strength", self.strength), ("natural_frequency_rad_s", self.natural_frequency_rad_s), ("min_inertia_kg_m2", self.min_inertia_kg_m2), ("reference_filter_rad_s", self.reference_filter_rad_s), ("forgetting_a", self.forgetting_a), ("max_adaptive_ratio", self.max_adaptive_ratio), ("passive_limit_frequency_rad_s", self.passive_limit_frequency_rad_s), ("passive_limit_min_stiffness_nm_per_rad", self.passive_limit_min_stiffness_nm_per_rad), ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s)];
+        let pos = [
+            ("strength", self.strength),
+            ("natural_frequency_rad_s", self.natural_frequency_rad_s),
+            ("min_inertia_kg_m2", self.min_inertia_kg_m2),
+            ("reference_filter_rad_s", self.reference_filter_rad_s),
+            ("forgetting_a", self.forgetting_a),
+            ("max_adaptive_ratio", self.max_adaptive_ratio),
+            ("passive_limit_frequency_rad_s", self.passive_limit_frequency_rad_s),
+            ("passive_limit_min_stiffness_nm_per_rad", self.passive_limit_min_stiffness_nm_per_rad),
+            ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s),
+        ];
         for (k, v) in pos {
             if !(v.is_finite() && v > 0.0) {
                 return Err((k, format!("must be finite and > 0, got {v}")));

@@ -287,7 +287,12 @@ impl LimbIk {
                 JointKind::Fixed => return Err(not(format!("DOF {k} is not revolute"))),
             };
             if (ax - expected[k]).norm() > 1e-6 {
-                return Err(not(format!("DOF {k} ('{}') has axis {:?}, CONVENTIONS.md says {:?}", limb_model.body(b).joint.name, ax.as_slice(), expected[k].as_slice())));
+                return Err(not(format!(
+                    "DOF {k} ('{}') has axis {:?}, CONVENTIONS.md says {:?}",
+                    limb_model.body(b).joint.name,
+                    ax.as_slice(),
+                    expected[k].as_slice()
+                )));
             }
             axes[k] = ax;
             let l = limb_model.dof_limits(k);

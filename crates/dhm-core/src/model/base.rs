@@ -35,11 +35,7 @@ impl BaseMotion {
     /// axes: angular rate ω, origin velocity v, angular acceleration ω̇, and specific force
     /// `f = a − g` (the proper acceleration, a = classical acceleration of the origin).
     pub fn from_specific_force(world_from_base: SpatialTransform, omega: Vec3, v: Vec3, omega_dot: Vec3, specific_force: Vec3) -> Self {
-        Self {
-            world_from_base,
-            velocity: Motion::new(omega, v),
-            acceleration: Motion::new(omega_dot, specific_force - omega.cross(&v)),
-        }
+        Self { world_from_base, velocity: Motion::new(omega, v), acceleration: Motion::new(omega_dot, specific_force - omega.cross(&v)) }
     }
     /// From the classical acceleration `accel` of the base origin (base axes) and gravity.
     pub fn from_classical(world_from_base: SpatialTransform, omega: Vec3, v: Vec3, omega_dot: Vec3, accel: Vec3, gravity_in_world: Vec3) -> Self {
@@ -52,7 +48,6 @@ impl BaseMotion {
     }
     /// True if every number is finite.
     pub fn is_finite(&self) -> bool {
-        self.world_from_base.is_finite()
-            && self.velocity.to_vec6().iter().chain(self.acceleration.to_vec6().iter()).all(|x| x.is_finite())
+        self.world_from_base.is_finite() && self.velocity.to_vec6().iter().chain(self.acceleration.to_vec6().iter()).all(|x| x.is_finite())
     }
 }

@@ -252,10 +252,13 @@ impl Model {
     /// The neutral configuration: zero, clamped into the position limits.
     pub fn neutral(&self) -> crate::math::DVec {
         let n = self.nv();
-        crate::math::DVec::from_iterator(n, (0..n).map(|i| {
-            let l = self.dof_limits(i);
-            0.0_f64.clamp(l.q_min, l.q_max)
-        }))
+        crate::math::DVec::from_iterator(
+            n,
+            (0..n).map(|i| {
+                let l = self.dof_limits(i);
+                0.0_f64.clamp(l.q_min, l.q_max)
+            }),
+        )
     }
     /// Checks a state (q, v) before it enters the algorithms, which check sizes only: lengths,
     /// and that every entry is finite (the error names the quantity, index and joint).
@@ -381,10 +384,16 @@ impl ModelBuilder {
                 *axis /= norm;
                 let l = &b.joint.limits;
                 if l.q_min.is_nan() || l.q_max.is_nan() || l.q_min > l.q_max {
-                    return Err(ModelError::Invalid { what: format!("joint '{jn}' position limits"), why: format!("need q_min ≤ q_max, got [{}, {}]", l.q_min, l.q_max) });
+                    return Err(ModelError::Invalid {
+                        what: format!("joint '{jn}' position limits"),
+                        why: format!("need q_min ≤ q_max, got [{}, {}]", l.q_min, l.q_max),
+                    });
                 }
                 if l.tau_min.is_nan() || l.tau_max.is_nan() || l.tau_min > l.tau_max {
-                    return Err(ModelError::Invalid { what: format!("joint '{jn}' torque limits"), why: format!("need tau_min ≤ tau_max, got [{}, {}]", l.tau_min, l.tau_max) });
+                    return Err(ModelError::Invalid {
+                        what: format!("joint '{jn}' torque limits"),
+                        why: format!("need tau_min ≤ tau_max, got [{}, {}]", l.tau_min, l.tau_max),
+                    });
                 }
                 if l.velocity.is_nan() || l.velocity <= 0.0 {
                     return Err(ModelError::Invalid { what: format!("joint '{jn}' velocity limit"), why: format!("must be positive, got {}", l.velocity) });

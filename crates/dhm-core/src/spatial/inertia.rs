@@ -54,11 +54,7 @@ impl Inertia {
     #[inline]
     pub fn transformed(&self, a_from_b: &SpatialTransform) -> Inertia {
         let r = &a_from_b.rotation;
-        Inertia {
-            mass: self.mass,
-            com: a_from_b.transform_point(&self.com),
-            inertia_com: r * self.inertia_com * r.transpose(),
-        }
+        Inertia { mass: self.mass, com: a_from_b.transform_point(&self.com), inertia_com: r * self.inertia_com * r.transpose() }
     }
     /// Kinetic energy ½ vᵀ I v [J] of a body moving with twist `v` (same frame).
     #[inline]

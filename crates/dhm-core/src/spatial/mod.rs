@@ -17,5 +17,5 @@ mod transform;
 pub use force::Force;
 pub use inertia::{transform_articulated_to_parent, Inertia};
 pub use motion::Motion;
-pub use transform::SpatialTransform;
 pub(crate) use transform::rotation_about;
+pub use transform::SpatialTransform;

@@ -39,18 +39,12 @@ impl Motion {
     /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) m`).
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion {
-            angular: self.angular.cross(&m.angular),
-            linear: self.angular.cross(&m.linear) + self.linear.cross(&m.angular),
-        }
+        Motion { angular: self.angular.cross(&m.angular), linear: self.angular.cross(&m.linear) + self.linear.cross(&m.angular) }
     }
     /// Force cross product `self ×* f` (Featherstone's `crf(self) f`).
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force {
-            angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear),
-            linear: self.angular.cross(&f.linear),
-        }
+        Force { angular: self.angular.cross(&f.angular) + self.linear.cross(&f.linear), linear: self.angular.cross(&f.linear) }
     }
     /// The scalar product with a force (power, W).
     #[inline]

@@ -90,10 +90,7 @@ impl SpatialTransform {
     /// Motion in a → motion in b.
     #[inline]
     pub fn inv_act_motion(&self, m: &Motion) -> Motion {
-        Motion {
-            angular: self.rotation.tr_mul(&m.angular),
-            linear: self.rotation.tr_mul(&(m.linear - self.translation.cross(&m.angular))),
-        }
+        Motion { angular: self.rotation.tr_mul(&m.angular), linear: self.rotation.tr_mul(&(m.linear - self.translation.cross(&m.angular))) }
     }
     /// Force in b → force in a.
     #[inline]
@@ -104,10 +101,7 @@ impl SpatialTransform {
     /// Force in a → force in b.
     #[inline]
     pub fn inv_act_force(&self, f: &Force) -> Force {
-        Force {
-            angular: self.rotation.tr_mul(&(f.angular - self.translation.cross(&f.linear))),
-            linear: self.rotation.tr_mul(&f.linear),
-        }
+        Force { angular: self.rotation.tr_mul(&(f.angular - self.translation.cross(&f.linear))), linear: self.rotation.tr_mul(&f.linear) }
     }
     /// The 6×6 motion transform matrix `ᵃX_b = [R 0; [t]×R R]`.
     pub fn motion_matrix(&self) -> Mat6 {
@@ -138,10 +132,7 @@ impl Mul for SpatialTransform {
     /// `a_from_b * b_from_c = a_from_c`.
     #[inline]
     fn mul(self, o: SpatialTransform) -> SpatialTransform {
-        SpatialTransform {
-            rotation: self.rotation * o.rotation,
-            translation: self.rotation * o.translation + self.translation,
-        }
+        SpatialTransform { rotation: self.rotation * o.rotation, translation: self.rotation * o.translation + self.translation }
     }
 }
 
