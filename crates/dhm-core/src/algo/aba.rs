@@ -23,14 +23,8 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     let bodies = model.bodies();
     for (i, b) in bodies.iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
-        let qi = b.dof.map_or(0.0, |d| q[d]);
-        let x = super::kinematics::joint_transform(&b.joint.parent_from_joint, ax, qi);
-        data.parent_from_body[i] = x;
-        let (vp, wp) = match b.parent {
-            Some(p) => (data.v[p.0], data.world_from_body[p.0]),
-            None => (base.velocity, base.world_from_base),
-        };
-        data.world_from_body[i] = wp * x;
+        let x = super::kinematics::update_body_pose(data, base, i, b, q);
+        let vp = b.parent.map_or(base.velocity, |p| data.v[p.0]);
         let mut vi = x.inv_act_motion(&vp);
         let mut ci = Motion::zero();
         if let (Some(d), Some(ax)) = (b.dof, ax) {

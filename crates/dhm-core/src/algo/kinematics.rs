@@ -7,7 +7,7 @@
 use super::{axis_motion, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DVec, Vec3};
-use crate::model::{BaseMotion, Data, FrameId, Model};
+use crate::model::{BaseMotion, Body, Data, FrameId, Model};
 use crate::spatial::{rotation_about, Motion, SpatialTransform};
 
 /// Joint transform `parent_from_body` at angle `q`.
@@ -19,17 +19,25 @@ pub(crate) fn joint_transform(placement: &SpatialTransform, axis: Option<&Vec3>,
     }
 }
 
+/// Pose of body `i` (parents first): writes and returns `parent_from_body[i]`, and writes
+/// `world_from_body[i]`. The forward pass shared by FK, RNEA and ABA.
+#[inline]
+pub(crate) fn update_body_pose(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> SpatialTransform {
+    let qi = b.dof.map_or(0.0, |d| q[d]);
+    let x = joint_transform(&b.joint.parent_from_joint, joint_axis(&b.joint.kind), qi);
+    data.parent_from_body[i] = x;
+    data.world_from_body[i] = match b.parent {
+        Some(p) => data.world_from_body[p.0] * x,
+        None => base.world_from_base * x,
+    };
+    x
+}
+
 /// Poses: fills `data.parent_from_body`, `data.world_from_body`.
 pub fn forward_kinematics(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec) -> Result<(), DimError> {
     check_q(model, q)?;
     for (i, b) in model.bodies().iter().enumerate() {
-        let qi = b.dof.map_or(0.0, |d| q[d]);
-        let x = joint_transform(&b.joint.parent_from_joint, joint_axis(&b.joint.kind), qi);
-        data.parent_from_body[i] = x;
-        data.world_from_body[i] = match b.parent {
-            Some(p) => data.world_from_body[p.0] * x,
-            None => base.world_from_base * x,
-        };
+        update_body_pose(data, base, i, b, q);
     }
     Ok(())
 }

@@ -34,14 +34,11 @@ pub(crate) fn rnea_impl<'a>(
     let bodies = model.bodies();
     for (i, b) in bodies.iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
-        let qi = b.dof.map_or(0.0, |d| q[d]);
-        let x = super::kinematics::joint_transform(&b.joint.parent_from_joint, ax, qi);
-        data.parent_from_body[i] = x;
-        let (vp, ap, wp) = match b.parent {
-            Some(p) => (data.v[p.0], data.a[p.0], data.world_from_body[p.0]),
-            None => (base.velocity, base.acceleration, base.world_from_base),
+        let x = super::kinematics::update_body_pose(data, base, i, b, q);
+        let (vp, ap) = match b.parent {
+            Some(p) => (data.v[p.0], data.a[p.0]),
+            None => (base.velocity, base.acceleration),
         };
-        data.world_from_body[i] = wp * x;
         let mut vi = x.inv_act_motion(&vp);
         let mut ai = x.inv_act_motion(&ap);
         if let (Some(d), Some(ax)) = (b.dof, ax) {
