@@ -16,26 +16,6 @@ pub struct Motion {
 }
 
 impl Motion {
-    /// Builds a motion from its angular and linear parts.
-    #[inline]
-    pub const fn new(angular: Vec3, linear: Vec3) -> Self {
-        Self { angular, linear }
-    }
-    /// The zero motion.
-    #[inline]
-    pub fn zero() -> Self {
-        Self { angular: Vec3::zeros(), linear: Vec3::zeros() }
-    }
-    /// From a 6-vector `[angular; linear]`.
-    #[inline]
-    pub fn from_vec6(v: &Vec6) -> Self {
-        Self { angular: v.fixed_rows::<3>(0).into(), linear: v.fixed_rows::<3>(3).into() }
-    }
-    /// As a 6-vector `[angular; linear]`.
-    #[inline]
-    pub fn to_vec6(&self) -> Vec6 {
-        Vec6::new(self.angular.x, self.angular.y, self.angular.z, self.linear.x, self.linear.y, self.linear.z)
-    }
     /// Motion cross product `self ×ₘ m` (Featherstone's `crm(self) m`).
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
@@ -53,8 +33,32 @@ impl Motion {
     }
 }
 
+/// The constructors, 6-vector conversions and linear-space operators shared by [`Motion`] and
+/// [`Force`](super::Force).
 macro_rules! impl_vec_ops {
     ($t:ty) => {
+        impl $t {
+            /// Builds the vector from its angular and linear parts.
+            #[inline]
+            pub const fn new(angular: Vec3, linear: Vec3) -> Self {
+                Self { angular, linear }
+            }
+            /// The zero vector.
+            #[inline]
+            pub fn zero() -> Self {
+                Self { angular: Vec3::zeros(), linear: Vec3::zeros() }
+            }
+            /// From a 6-vector `[angular; linear]`.
+            #[inline]
+            pub fn from_vec6(v: &Vec6) -> Self {
+                Self { angular: v.fixed_rows::<3>(0).into(), linear: v.fixed_rows::<3>(3).into() }
+            }
+            /// As a 6-vector `[angular; linear]`.
+            #[inline]
+            pub fn to_vec6(&self) -> Vec6 {
+                Vec6::new(self.angular.x, self.angular.y, self.angular.z, self.linear.x, self.linear.y, self.linear.z)
+            }
+        }
         impl Add for $t {
             type Output = $t;
             #[inline]
