@@ -466,25 +466,8 @@ impl CoupledSim {
         let w_seat = w.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
         // 4. the human.
         let ext = [ExternalWrench { frame: self.hand_frame, wrench: Force::new(w.torque_on_hand, w.force_on_hand) }];
-        match self.human.step(dt, &base, &targets, &ext) {
-            Ok(_) => {}
-            Err(HumanError::Ik { limb, .. }) => {
-                // The IK's QP did not finish for this limb: hold its last solution for one step
-                // (the human's documented `None` target) and count it.
-                let mut held = targets;
-                if let Some(k) = Limb::ALL.iter().position(|l| *l == limb) {
-                    held[k] = None;
-                }
-                self.ik_failures += 1;
-                if let Err(HumanError::Ik { limb: l2, .. }) = self.human.step(dt, &base, &held, &ext) {
-                    let k2 = Limb::ALL.iter().position(|l| *l == l2).unwrap_or(0);
-                    held[k2] = None;
-                    self.ik_failures += 1;
-                    self.human.step(dt, &base, &held, &ext)?;
-                }
-            }
-            Err(e) => return Err(e.into()),
-        }
+        let out = self.human.step(dt, &base, &targets, &ext)?;
+        self.ik_failures += out.limbs.iter().filter(|l| l.ik_held).count();
         if mode.flying {
             let gust_mps = match &self.wind {
                 Wind::Gust(g) => g.profile(t),

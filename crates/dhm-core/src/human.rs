@@ -153,6 +153,8 @@ pub struct LimbOutputs {
     pub tip_pose: SpatialTransform,
     /// The last IK result, if the IK ran for this limb.
     pub ik: Option<IkResult>,
+    /// True if the IK's QP solver failed this step and the limb kept its last solution.
+    pub ik_held: bool,
 }
 
 /// What a user plots, every step (evaluated at the start of the step).
@@ -591,6 +593,7 @@ impl Human {
         } else {
             for l in &mut self.out.limbs {
                 l.ik = None;
+                l.ik_held = false;
             }
         }
         let inputs = Inputs { seat, wrenches };
@@ -659,6 +662,7 @@ impl Human {
         let q = self.state.x.rows(0, nv).into_owned();
         algo::forward_kinematics(&self.hm.model, &mut self.data, seat, &q).map_err(|e| HumanError::Dim { what: e.what, expected: e.expected, got: e.got })?;
         for (k, l) in self.limbs.iter_mut().enumerate() {
+            self.out.limbs[k].ik_held = false;
             let Some(target) = &targets[k] else {
                 self.out.limbs[k].ik = None;
                 continue;
@@ -669,7 +673,17 @@ impl Human {
             };
             let base_from_target = seat_from_base.inverse() * *target;
             let q7: Vec<Real> = l.chain.dofs.iter().map(|&d| self.state.q_ik[d]).collect();
-            let r = l.ik.solve(&IkTarget::from_transform(&base_from_target), Some(&q7)).map_err(|source| HumanError::Ik { limb: l.chain.limb, source })?;
+            let r = match l.ik.solve(&IkTarget::from_transform(&base_from_target), Some(&q7)) {
+                Ok(r) => r,
+                // A QP solver that does not finish is a numerical outcome, not bad input: the
+                // limb keeps its last solution for this step and the output says so.
+                Err(IkError::Qp(_)) => {
+                    self.out.limbs[k].ik = None;
+                    self.out.limbs[k].ik_held = true;
+                    continue;
+                }
+                Err(source) => return Err(HumanError::Ik { limb: l.chain.limb, source }),
+            };
             for j in 0..7 {
                 self.state.q_ik[l.chain.dofs[j]] = r.q[j];
             }
@@ -698,7 +712,7 @@ impl Human {
         let t_r = self.params.reaction_time_s;
         let w_r = self.params.reference_filter_rad_s;
         // Kinematics in the seat frame; torso joint accelerations left out (see module doc).
-        algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, &q, &v, &self.zeros).map_err(dim)?;
+        algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
         // External wrenches into body frames.
         for f in self.fext_full.iter_mut() {
             *f = Force::zero();
@@ -709,7 +723,7 @@ impl Human {
             let w_seat = seat_from_frame_origin.act_force(&w.wrench);
             self.fext_full[fr.body.0] += self.data.world_from_body[fr.body.0].inv_act_force(&w_seat);
         }
-        xd.rows_mut(0, nv).copy_from(&v);
+        xd.rows_mut(0, nv).copy_from(v);
         self.q_ref_full.copy_from(&self.state.q_ik);
         for (k, l) in self.limbs.iter_mut().enumerate() {
             let o = l.off;
@@ -868,13 +882,13 @@ impl Human {
                 self.out.tau_passive[d] = passive;
             }
         }
-        let ddq = algo::aba(model, &mut self.data, &inp.seat, &q, &v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
+        let ddq = algo::aba(model, &mut self.data, &inp.seat, q, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
         xd.rows_mut(nv, nv).copy_from(ddq);
         if capture {
             let out = &mut self.out;
             out.t = self.state.t;
-            out.q.copy_from(&q);
-            out.v.copy_from(&v);
+            out.q.copy_from(q);
+            out.v.copy_from(v);
             out.q_ref.copy_from(&self.q_ref_full);
             out.deflection.copy_from(q);
             out.deflection -= &self.q_ref_full;
