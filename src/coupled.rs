@@ -781,8 +781,7 @@ impl CoupledSim {
 pub struct IkStats {
     /// IK calls.
     pub calls: usize,
-    /// Calls that did not end `Converged` (target within the IK's tolerances), e.g. because
-    /// the forearm meets the torso prism's margin before the hand is within 0.1 mm.
+    /// Calls that did not end `Converged` (target within the IK's tolerances).
     pub not_converged: usize,
     /// The largest position error of a call's result (m).
     pub worst_position_error_m: f64,

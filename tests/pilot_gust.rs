@@ -59,9 +59,10 @@ fn all_three_conditions_run_to_the_end_with_finite_numbers() {
         }
         let t = r.recorder.times();
         assert!((t[t.len() - 1] - (5.0 - s.step_s)).abs() < 1e-9);
-        // The IK's reference stays on the stick: within 1 mm and 0.5 deg of the grip target.
-        assert!(r.ik.calls == s.n_steps() && r.ik_failures == 0, "{}: {:?}", r.condition.name, r.ik);
-        assert!(r.ik.worst_position_error_m < 1e-3 && r.ik.worst_orientation_error_rad < 0.5f64.to_radians(), "{}: {:?}", r.condition.name, r.ik);
+        // The IK's reference stays on the stick: every call reaches the grip target within
+        // the IK's tolerances (0.1 mm, 0.1 mrad), also while the forearm rests on the torso prism.
+        assert!(r.ik.calls == s.n_steps() && r.ik_failures == 0 && r.ik.not_converged == 0, "{}: {:?}", r.condition.name, r.ik);
+        assert!(r.ik.worst_position_error_m <= 1e-4 && r.ik.worst_orientation_error_rad <= 1e-4, "{}: {:?}", r.condition.name, r.ik);
     }
 }
 

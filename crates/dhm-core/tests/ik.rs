@@ -3,7 +3,9 @@
 //! projected-gradient solver, bad input, settings.
 #![allow(clippy::unwrap_used)] // fixed test data
 
-use dhm_core::ik::{stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, QpBackend, TorsoPrism, Vec7};
+use dhm_core::ik::{
+    stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, LinearRow, Mat7, QpBackend, TorsoPrism, Vec7, MAX_ROWS,
+};
 use dhm_core::math::{Mat3, Real, UnitQuat, Vec3};
 use dhm_core::spatial::{Inertia, SpatialTransform};
 use dhm_core::{samples, FrameId, Joint, JointKind, Model, ModelBuilder};
@@ -364,7 +366,7 @@ fn circle_tracking_is_continuous() {
 }
 
 /// Projected gradient on the box, independent of both backends.
-fn projected_gradient(h: &dhm_core::ik::Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7) -> Vec7 {
+fn projected_gradient(h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7) -> Vec7 {
     let step = 1.0 / h.symmetric_eigenvalues().max();
     let mut x = Vec7::zeros();
     for _ in 0..200_000 {
@@ -417,6 +419,86 @@ fn qp_backends_agree_with_collision_rows() {
     for r in &qp.rows {
         assert!(r.a.dot(&a) <= r.b + 1e-7);
     }
+}
+
+#[test]
+fn active_set_ends_when_the_step_is_at_round_off() {
+    // An IK iteration QP without the posture row (H = AᵀA + λ²I, cond ~1e3) from the collision
+    // sweep: the KKT step in the optimal working set is 1e-13, round-off, not zero. The
+    // active-set solver must stop there (it looped to its iteration limit when it asked for
+    // 1e-13 · (1 + |x|)) and agree with Clarabel.
+    let h_cols: [[Real; 7]; 7] = [
+        [0.0744059572938752, -0.04234046222585067, -0.04996038792191161, 0.046066688131675, 0.0160281746149455, -0.011534811829016726, 0.013216956894434835],
+        [
+            -0.04234046222585067,
+            0.15184257582306865,
+            -0.028356800579528284,
+            -0.10106815716464704,
+            -0.0033581413437093113,
+            0.020162795255519585,
+            -0.014456209001499824,
+        ],
+        [
+            -0.04996038792191161,
+            -0.028356800579528284,
+            0.12739703746910483,
+            -0.002050315784720969,
+            0.01425094711924297,
+            0.01809500473437951,
+            0.03440496154745145,
+        ],
+        [0.046066688131675, -0.10106815716464704, -0.002050315784720969, 0.13237527987395448, 0.008884419159215342, -0.040587257001167165, 0.01709853177735591],
+        [
+            0.0160281746149455,
+            -0.0033581413437093113,
+            0.01425094711924297,
+            0.008884419159215342,
+            0.025822533398531296,
+            -0.0002730793299650892,
+            0.022215474442777418,
+        ],
+        [
+            -0.011534811829016726,
+            0.020162795255519585,
+            0.01809500473437951,
+            -0.040587257001167165,
+            -0.0002730793299650892,
+            0.029077246962510402,
+            -4.7700144118874414e-5,
+        ],
+        [
+            0.013216956894434835,
+            -0.014456209001499824,
+            0.03440496154745145,
+            0.01709853177735591,
+            0.022215474442777418,
+            -4.7700144118874414e-5,
+            0.029000000000000012,
+        ],
+    ];
+    let h = Mat7::from_fn(|i, j| h_cols[j][i]);
+    let f = Vec7::from_row_slice(&[
+        -0.04784073357458147,
+        0.05595330775082712,
+        0.028702080724434226,
+        -0.05354620109935648,
+        -2.339518512298312e-5,
+        -0.00031200458305920796,
+        -4.370306724413932e-5,
+    ]);
+    let lo = Vec7::from_row_slice(&[-0.0075622240047823475, -0.3, -0.3, -0.3, -0.3, -0.3, -0.3]);
+    let hi = Vec7::from_row_slice(&[0.3, 0.3, 0.002616700655102777, 0.3, 0.2394987404160751, 0.3, 0.3]);
+    let mut rows = [LinearRow::INACTIVE; MAX_ROWS];
+    rows[0] = LinearRow {
+        a: Vec7::from_row_slice(&[0.20136613330392183, -0.23640367227700265, -0.12137300267032054, 0.2263120930348684, 6.938893903907228e-18, -0.0, -0.0]),
+        b: 0.0,
+    };
+    rows[1] = LinearRow { a: Vec7::from_row_slice(&[0.14273283425360184, -0.035705164879926546, -0.0, -0.0, -0.0, -0.0, -0.0]), b: 0.08347026625242504 };
+    let a = ClarabelQp::new().unwrap().solve(&h, &f, &lo, &hi, &rows).unwrap();
+    let mut active = ActiveSetQp::new();
+    let c = active.solve(&h, &f, &lo, &hi, &rows).unwrap();
+    assert!((a - c).amax() < 1e-8, "{a:?} vs {c:?}");
+    assert!(active.last_iterations() < 10, "{} active-set iterations", active.last_iterations());
 }
 
 #[test]
@@ -523,4 +605,50 @@ fn human_limbs_reach_random_targets() {
         println!("human {kind:?}: {converged}/{n} converged");
         assert!(converged >= n * 8 / 10, "{kind:?}: {converged}/{n}");
     }
+}
+
+#[test]
+fn pose_has_priority_over_a_posture_blocked_by_the_torso() {
+    // Reachable targets (from arm poses clear of the prism by more than its margin) whose
+    // natural posture puts the forearm inside the prism: the posture row then pulls the arm
+    // against the collision row. Warm-started calls, as a pilot tracking a stick, must still
+    // end Converged, with the pose within tolerance and the forearm outside the prism.
+    let l = &limbs()[0];
+    let torso = TorsoPrism::default_for(LimbKind::RightArm);
+    let s = IkSettings::default();
+    let mut ik = solver(l, s.clone(), Some(torso));
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let (mut cases, mut pressed) = (0, 0);
+    for _ in 0..40000 {
+        if cases == 25 {
+            break;
+        }
+        let q_true = random_q(&ik, &mut rng, 0.8);
+        let d0 = forearm_distance(&mut ik, &q_true, &torso);
+        if !(s.collision_margin + 0.002..s.collision_margin + 0.02).contains(&d0) {
+            continue;
+        }
+        let target = target_at(&mut ik, &q_true);
+        let Some(nat) = ik.natural_posture(&target).unwrap() else { continue };
+        if forearm_distance(&mut ik, &nat, &torso) > 0.0 {
+            continue;
+        }
+        cases += 1;
+        let mut r = ik.solve(&target, Some(q_true.as_slice())).unwrap();
+        for call in 0..300 {
+            // The hand drifts by up to 1 mm, so that every call iterates (and the posture row acts).
+            let drift = Vec3::new(1e-3 * (0.1 * call as Real).sin(), 0.0, 0.0);
+            r = ik.solve(&IkTarget { position: target.position + drift, ..target }, None).unwrap();
+            assert_eq!(r.status, IkStatus::Converged, "case {cases}, call {call}: {r:?}");
+            assert!(r.position_error <= s.position_tolerance && r.orientation_error <= s.orientation_tolerance);
+            assert!(forearm_distance(&mut ik, &r.q, &torso) >= 0.0, "case {cases}: forearm inside the prism");
+        }
+        // The posture was pulled until the collision row held it (at the margin).
+        if forearm_distance(&mut ik, &r.q, &torso) < s.collision_margin + 2e-3 {
+            pressed += 1;
+        }
+    }
+    println!("posture blocked by the torso: {cases} targets, {pressed} ended on the prism's margin");
+    assert!(cases >= 10, "only {cases} targets with the natural posture inside the prism");
+    assert!(pressed * 2 >= cases, "the posture row pressed the forearm onto the margin in only {pressed}/{cases}");
 }

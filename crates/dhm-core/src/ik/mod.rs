@@ -34,6 +34,13 @@
 //! joint combinations that move the forearm into the torso instead of shrinking each joint's
 //! range, and keeps Δq = 0 feasible. An iterate with the segment inside the prism is never
 //! returned when a start outside was given.
+//!
+//! **Priority of the pose.** `P` removes the posture row's effect on the pose only while no
+//! collision row or joint bound binds. When one does (a natural arm posture inside the prism),
+//! the weighted problem gives up a little of the pose to the posture, and the iteration stalls
+//! off the target. The call then continues without the posture row from the iterate it reached,
+//! which keeps the posture progress and closes the pose: the pose has priority, as in the
+//! paper, where the posture is the secondary criterion.
 
 pub mod collision;
 pub mod qp;
@@ -497,7 +504,7 @@ impl LimbIk {
     }
 
     /// Builds the QP of one iteration at `q` (forward kinematics at q must be current).
-    fn build_qp(&mut self, q: &Vec7, ev: &Eval, goal: &Goal) -> IterationQp {
+    fn build_qp(&mut self, q: &Vec7, ev: &Eval, goal: &Goal, with_posture: bool) -> IterationQp {
         let s = &self.settings;
         let jac = frame_jacobian(&self.model, &mut self.data, self.tip, ReferenceFrame::LocalWorldAligned);
         let j_ang: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(0, 0).into_owned();
@@ -524,7 +531,7 @@ impl LimbIk {
             g[5] = s.leg_ankle_posture[0].clamp(self.q_min[5], self.q_max[5]) - q[5];
             g[6] = s.leg_ankle_posture[1].clamp(self.q_min[6], self.q_max[6]) - q[6];
         }
-        if w3 > 0.0 && g.amax() > 0.0 {
+        if with_posture && w3 > 0.0 && g.amax() > 0.0 {
             // The nullspace of the joints not at a limit: a posture move of a blocked joint
             // would be clipped by the bounds and leak into the pose.
             let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
@@ -568,7 +575,7 @@ impl LimbIk {
         let q = self.checked_q(q)?;
         let goal = self.goal(target, &q)?;
         let ev = self.evaluate(&q, &goal);
-        Ok(self.build_qp(&q, &ev, &goal))
+        Ok(self.build_qp(&q, &ev, &goal, true))
     }
 
     fn goal(&self, target: &IkTarget, q: &Vec7) -> Result<Goal, IkError> {
@@ -595,6 +602,7 @@ impl LimbIk {
         let mut qp_iterations = 0u32;
         let mut last_step = Real::INFINITY;
         let mut stalled = false;
+        let mut polishing = false;
         let mut slow = 0u32;
         let mut prev_cost = Real::INFINITY;
         let (status, q_out, ev_out) = loop {
@@ -620,7 +628,14 @@ impl LimbIk {
                 Some((_, bq, bev)) => (if beyond_reach { IkStatus::OutOfReach } else { IkStatus::IterationLimit }, *bq, *bev),
                 None => (IkStatus::IterationLimit, q, ev),
             };
-            if stalled {
+            if stalled && !pose_ok && !polishing && s.posture_weight > 0.0 {
+                // The posture row can only pull against a binding collision row or joint
+                // limit, and the QP then gives up a little of the pose for it. The pose has
+                // priority: finish without the posture row from here (its progress is kept).
+                polishing = true;
+                slow = 0;
+                prev_cost = Real::INFINITY;
+            } else if stalled {
                 // Converged only if the pose is reached without collision; otherwise the target
                 // cannot be reached within the limits: the best (admissible first) iterate.
                 break if pose_ok && admissible { (IkStatus::Converged, q, ev) } else { (IkStatus::OutOfReach, bq, bev) };
@@ -628,7 +643,7 @@ impl LimbIk {
             if iterations >= s.max_iterations {
                 break (status, bq, bev);
             }
-            let qp = self.build_qp(&q, &ev, &goal);
+            let qp = self.build_qp(&q, &ev, &goal, !polishing);
             let (dq, it) = match &mut self.backend {
                 Backend::Clarabel(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),
                 Backend::ActiveSet(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),

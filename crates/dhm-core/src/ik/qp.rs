@@ -253,7 +253,8 @@ impl BoxQp for ActiveSetQp {
             let sol = kkt.lu().solve(&rhs).ok_or_else(|| fail("singular KKT system"))?;
             let p: Vec7 = sol.fixed_rows::<N>(0).into_owned();
             let scale = 1.0 + x.amax();
-            if p.amax() <= 1e-13 * scale {
+            // Zero step up to the KKT solve's round-off (~cond(H) ε, cond ~1e3 for λ = 0.01).
+            if p.amax() <= 1e-11 * scale {
                 // Multipliers of the working constraints (Hx + f + Aᵀμ = 0, μ ≥ 0 at optimum).
                 let mut worst = None;
                 let mut worst_mu = -1e-12;
