@@ -12,8 +12,8 @@
 //!
 //! `--gust-sweep 14,28,36` instead runs every condition at each gust amplitude A (m/s) and
 //! prints the peak arm-joint utilisation and stick deflection from the gust's onset to 1 s after
-//! its end (`out/pilot_gust/gust_sweep.csv`, `gust_sweep.png`): where the paper's strength
-//! finding appears.
+//! its end, and the peak utilisation within the gust itself (`out/pilot_gust/gust_sweep.csv`,
+//! `gust_sweep.png`): where the paper's strength finding appears.
 
 use dhm::coupled::{run_condition, write_condition_outputs, ConditionRun, Peak};
 use dhm::record::{paper_figures, plot_panels, FigureSpec, PanelSpec, Recorder, SeriesSpec};
@@ -183,16 +183,22 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
 /// Runs every condition for each gust amplitude and prints, per amplitude and condition, the
 /// peak utilisation of the right arm's joints and the peak stick deflection from the gust's onset
-/// to 1 s after its end; writes `gust_sweep.csv` and `gust_sweep.png`. Runs are 5 s long (the
+/// to 1 s after its end, and the peak utilisation within the gust; writes `gust_sweep.csv` and `gust_sweep.png`. Runs are 5 s long (the
 /// shortest a scenario allows) when the scenario's are longer.
 fn gust_sweep(base: &Scenario, amps: &[f64], out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let mut amps = amps.to_vec();
     amps.sort_by(f64::total_cmp);
     let mut sc = base.clone();
     sc.duration_s = sc.duration_s.min(5.0);
-    let (lo, hi) = (sc.gust.onset_s, sc.gust.onset_s + sc.gust.duration_s + 1.0);
-    let mut csv = String::from("gust_amplitude_mps,condition,peak_util_1,peak_util_joint,peak_util_time_s,peak_stick_deflection_rad\n");
-    println!("{:>7} {:<10} {:>9} {:<18} {:>7} {:>14}", "A [m/s]", "condition", "util [%]", "joint", "at [s]", "|Δφ*| [deg]");
+    let (lo, end) = (sc.gust.onset_s, sc.gust.onset_s + sc.gust.duration_s);
+    let hi = end + 1.0;
+    let mut csv = String::from(
+        "gust_amplitude_mps,condition,peak_util_1,peak_util_joint,peak_util_time_s,in_gust_peak_util_1,in_gust_peak_util_joint,peak_stick_deflection_rad\n",
+    );
+    println!(
+        "{:>7} {:<10} {:>9} {:<18} {:>7}   {:>12} {:<18} {:>12}",
+        "A [m/s]", "condition", "util [%]", "joint", "at [s]", "in gust [%]", "joint", "|Δφ*| [deg]"
+    );
     // One recorder per condition with the amplitude as its "time" column, for the figure.
     let mut curves = sc.conditions.iter().map(|_| Recorder::new(&["peak_util_1", "peak_stick_deflection_rad"])).collect::<Result<Vec<_>, _>>()?;
     for &a in &amps {
@@ -201,10 +207,20 @@ fn gust_sweep(base: &Scenario, amps: &[f64], out: &Path) -> Result<(), Box<dyn s
         for (cond, curve) in sc.conditions.iter().zip(&mut curves) {
             let run = run_condition(&sc, cond, 0, &mut |_, _| {})?;
             let util = run.peak_utilisation(lo, hi)?;
+            let in_gust = run.peak_utilisation(lo, end)?;
             let [ail, ele] = run.peak_stick_deflection(lo, hi)?;
             let defl = ail.value.max(ele.value);
-            println!("{a:>7.1} {:<10} {:>9.1} {:<18} {:>7.3} {:>14.2}", cond.name, 100.0 * util.value, util.joint, util.time_s, defl.to_degrees());
-            csv += &format!("{a},{},{},{},{},{}\n", cond.name, util.value, util.joint, util.time_s, defl);
+            println!(
+                "{a:>7.1} {:<10} {:>9.1} {:<18} {:>7.3}   {:>12.1} {:<18} {:>12.2}",
+                cond.name,
+                100.0 * util.value,
+                util.joint,
+                util.time_s,
+                100.0 * in_gust.value,
+                in_gust.joint,
+                defl.to_degrees()
+            );
+            csv += &format!("{a},{},{},{},{},{},{},{}\n", cond.name, util.value, util.joint, util.time_s, in_gust.value, in_gust.joint, defl);
             curve.push(a, &[util.value, defl])?;
         }
     }
