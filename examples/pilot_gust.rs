@@ -183,8 +183,9 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 
 /// Runs every condition for each gust amplitude and prints, per amplitude and condition, the
 /// peak utilisation of the right arm's joints and the peak stick deflection from the gust's onset
-/// to 1 s after its end, and the peak utilisation within the gust; writes `gust_sweep.csv` and `gust_sweep.png`. Runs are 5 s long (the
-/// shortest a scenario allows) when the scenario's are longer.
+/// to 1 s after its end, and the peak utilisation within the gust; writes `gust_sweep.csv` and
+/// `gust_sweep.png`. Runs are 5 s long (the shortest a scenario allows) when the scenario's are
+/// longer.
 fn gust_sweep(base: &Scenario, amps: &[f64], out: &Path) -> Result<(), Box<dyn std::error::Error>> {
     let mut amps = amps.to_vec();
     amps.sort_by(f64::total_cmp);
