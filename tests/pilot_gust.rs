@@ -215,6 +215,30 @@ fn with_a_stronger_gust_the_reduced_strength_pilot_saturates_the_shoulder_and_th
 }
 
 #[test]
+fn the_gust_itself_loads_the_arm_little_and_the_shoulder_rotation_peak_follows_the_roll_correction() {
+    // Where the arm's load comes from (README). With the roll controller off, the gust moves the
+    // stick sideways by a fraction of a degree, and the arm's most loaded DOF is the shoulder's
+    // flexion within the gust (the vertical component's -4.7 g). With it on, the shoulder's
+    // rotation peaks after the gust, when the arm moves the stick by the controller's correction
+    // against the ailerons' aerodynamic stiffness: more than twice the load of the gust alone.
+    let mut s = scenario(5.0, "");
+    s.conditions.retain(|c| c.name == "FS_Tr0.1");
+    let with = run_all(&s).remove(0);
+    s.roll_controller.kp = 0.0;
+    s.roll_controller.ki_per_s = 0.0;
+    s.roll_controller.kd_s = 0.0;
+    let without = run_all(&s).remove(0);
+    let (gust_end, window) = (1.0 + 1e-9, (0.5, 2.0));
+    let lateral = lateral_deflection(&without, window.0, window.1);
+    assert!(lateral < 0.5 * DEG, "roll controller off: lateral stick deflection {:.2} deg", lateral / DEG);
+    let alone = without.peak_utilisation(window.0, window.1).expect("utilisation channels");
+    assert!(alone.joint == "r_shoulder_flex" && alone.time_s < gust_end, "roll controller off: peak {alone:?}");
+    let corrected = with.peak_utilisation(window.0, window.1).expect("utilisation channels");
+    assert!(corrected.joint == "r_shoulder_rot" && corrected.time_s > gust_end, "roll controller on: peak {corrected:?}");
+    assert!(corrected.value > 2.0 * alone.value, "roll controller on {:.3} vs off {:.3}", corrected.value, alone.value);
+}
+
+#[test]
 fn some_seconds_after_the_gust_the_stick_follows_its_reference_again() {
     let f = default_findings();
     for (name, late) in ["FS_Tr0.1", "FS_Tr0.2", "RS_Tr0.1"].iter().zip(f.late) {
