@@ -423,10 +423,10 @@ fn qp_backends_agree_with_collision_rows() {
 
 #[test]
 fn active_set_ends_when_the_step_is_at_round_off() {
-    // An IK iteration QP without the posture row (H = AᵀA + λ²I, cond ~1e3) from the collision
-    // sweep: the KKT step in the optimal working set is 1e-13, round-off, not zero. The
-    // active-set solver must stop there (it looped to its iteration limit when it asked for
-    // 1e-13 · (1 + |x|)) and agree with Clarabel.
+    // An IK iteration QP without the posture row (H = AᵀA + λ²I, cond ~3e3) from the collision
+    // sweep: from the working set's minimiser the KKT step is 1e-13, round-off, not zero. The
+    // active-set solver must stop there (it looped to its iteration limit when it waited for a
+    // step below 1e-13 · (1 + |x|)) and agree with Clarabel.
     let h_cols: [[Real; 7]; 7] = [
         [0.0744059572938752, -0.04234046222585067, -0.04996038792191161, 0.046066688131675, 0.0160281746149455, -0.011534811829016726, 0.013216956894434835],
         [
@@ -608,11 +608,12 @@ fn human_limbs_reach_random_targets() {
 }
 
 #[test]
-fn pose_has_priority_over_a_posture_blocked_by_the_torso() {
+fn pose_has_priority_over_a_posture_that_presses_against_a_constraint() {
     // Reachable targets (from arm poses clear of the prism by more than its margin) whose
     // natural posture puts the forearm inside the prism: the posture row then pulls the arm
-    // against the collision row. Warm-started calls, as a pilot tracking a stick, must still
-    // end Converged, with the pose within tolerance and the forearm outside the prism.
+    // against a binding collision row (or a bound). Warm-started calls, as a pilot tracking a
+    // stick, must still end Converged, with the pose within tolerance and the forearm outside
+    // the prism; most end pressed onto the prism's margin, so the posture row did act.
     let l = &limbs()[0];
     let torso = TorsoPrism::default_for(LimbKind::RightArm);
     let s = IkSettings::default();

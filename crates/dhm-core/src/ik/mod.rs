@@ -36,11 +36,12 @@
 //! returned when a start outside was given.
 //!
 //! **Priority of the pose.** `P` removes the posture row's effect on the pose only while no
-//! collision row or joint bound binds. When one does (a natural arm posture inside the prism),
-//! the weighted problem gives up a little of the pose to the posture, and the iteration stalls
-//! off the target. The call then continues without the posture row from the iterate it reached,
-//! which keeps the posture progress and closes the pose: the pose has priority, as in the
-//! paper, where the posture is the secondary criterion.
+//! collision row or bound (joint limit, trust region) binds. When one does (e.g. a natural arm
+//! posture inside the prism), the weighted problem gives up a little of the pose to the
+//! posture, and the iteration stalls off the target. A call that stalls off a target within the
+//! reach sphere with the posture row on therefore continues without it from the iterate it
+//! reached: the posture progress is kept, and a reachable pose is closed. The pose has
+//! priority, as in the paper, where the posture is the secondary criterion.
 
 pub mod collision;
 pub mod qp;
@@ -210,6 +211,8 @@ pub struct IterationQp {
     pub hi: Vec7,
     /// Collision rows (inactive rows are `0ᵀx ≤ 1`).
     pub rows: [LinearRow; MAX_ROWS],
+    /// Whether H and f contain the posture row (a posture target exists and w3 > 0).
+    pub has_posture: bool,
 }
 
 enum Backend {
@@ -531,7 +534,8 @@ impl LimbIk {
             g[5] = s.leg_ankle_posture[0].clamp(self.q_min[5], self.q_max[5]) - q[5];
             g[6] = s.leg_ankle_posture[1].clamp(self.q_min[6], self.q_max[6]) - q[6];
         }
-        if with_posture && w3 > 0.0 && g.amax() > 0.0 {
+        let has_posture = with_posture && w3 > 0.0 && g.amax() > 0.0;
+        if has_posture {
             // The nullspace of the joints not at a limit: a posture move of a blocked joint
             // would be clipped by the bounds and leak into the pose.
             let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
@@ -566,7 +570,7 @@ impl LimbIk {
                 rows[1] = LinearRow { a: -(jc.transpose() * n2), b: (d2 - margin).max(0.0) };
             }
         }
-        IterationQp { h, f, lo, hi, rows }
+        IterationQp { h, f, lo, hi, rows, has_posture }
     }
 
     /// The QP the first iteration from `q` towards `target` would solve (for tests and for
@@ -603,6 +607,7 @@ impl LimbIk {
         let mut last_step = Real::INFINITY;
         let mut stalled = false;
         let mut polishing = false;
+        let mut had_posture = false;
         let mut slow = 0u32;
         let mut prev_cost = Real::INFINITY;
         let (status, q_out, ev_out) = loop {
@@ -628,10 +633,11 @@ impl LimbIk {
                 Some((_, bq, bev)) => (if beyond_reach { IkStatus::OutOfReach } else { IkStatus::IterationLimit }, *bq, *bev),
                 None => (IkStatus::IterationLimit, q, ev),
             };
-            if stalled && !pose_ok && !polishing && s.posture_weight > 0.0 {
-                // The posture row can only pull against a binding collision row or joint
-                // limit, and the QP then gives up a little of the pose for it. The pose has
-                // priority: finish without the posture row from here (its progress is kept).
+            if stalled && !pose_ok && !polishing && had_posture && !beyond_reach {
+                // Off a reachable target with the posture row on: the posture may pull against
+                // a binding collision row or bound, for which the QP gives up a little of the
+                // pose. The pose has priority: go on without the posture row from here (its
+                // progress is kept).
                 polishing = true;
                 slow = 0;
                 prev_cost = Real::INFINITY;
@@ -641,9 +647,11 @@ impl LimbIk {
                 break if pose_ok && admissible { (IkStatus::Converged, q, ev) } else { (IkStatus::OutOfReach, bq, bev) };
             }
             if iterations >= s.max_iterations {
-                break (status, bq, bev);
+                // A call that stalled once (and was polishing) ends as a stall does.
+                break (if polishing { IkStatus::OutOfReach } else { status }, bq, bev);
             }
             let qp = self.build_qp(&q, &ev, &goal, !polishing);
+            had_posture = qp.has_posture;
             let (dq, it) = match &mut self.backend {
                 Backend::Clarabel(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),
                 Backend::ActiveSet(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),

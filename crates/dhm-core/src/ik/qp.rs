@@ -232,6 +232,7 @@ impl BoxQp for ActiveSetQp {
                 return Err(fail("infeasible start (need lo <= 0 <= hi, b >= 0)"));
             }
         }
+        let mut at_min = false;
         for it in 0..200u32 {
             // KKT: [H Aᵀ; A 0] [p; μ] = [−g; 0], padded with identity for unused slots.
             let g = h * x + f;
@@ -253,8 +254,10 @@ impl BoxQp for ActiveSetQp {
             let sol = kkt.lu().solve(&rhs).ok_or_else(|| fail("singular KKT system"))?;
             let p: Vec7 = sol.fixed_rows::<N>(0).into_owned();
             let scale = 1.0 + x.amax();
-            // Zero step up to the KKT solve's round-off (~cond(H) ε, cond ~1e3 for λ = 0.01).
-            if p.amax() <= 1e-11 * scale {
+            // At the working set's minimiser: after a full step that no constraint blocked (the
+            // KKT step from there is round-off, not zero, when H is ill-conditioned), or a zero step.
+            if at_min || p.amax() <= 1e-13 * scale {
+                at_min = false;
                 // Multipliers of the working constraints (Hx + f + Aᵀμ = 0, μ ≥ 0 at optimum).
                 let mut worst = None;
                 let mut worst_mu = -1e-12;
@@ -294,6 +297,7 @@ impl BoxQp for ActiveSetQp {
                     }
                 }
                 x += p * alpha;
+                at_min = blocking.is_none();
                 if let Some(c) = blocking {
                     if nw == N {
                         return Err(fail("working set overflow"));

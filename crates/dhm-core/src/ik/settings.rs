@@ -42,7 +42,8 @@ pub struct IkSettings {
     /// Default 1e-4 (0.1 mrad).
     pub orientation_tolerance: Real,
     /// Optional extra convergence condition \[rad\]: also iterate until the largest joint step is
-    /// below this, so the posture settles in the same call. `None` (default): stop as soon as
+    /// below this, so the posture settles in the same call (unless the call had to finish
+    /// without the posture row, module doc of [`crate::ik`]). `None` (default): stop as soon as
     /// the pose is within tolerance, as the paper does; the posture then settles over calls.
     pub posture_tolerance: Option<Real>,
     /// Iteration limit (QP solves per call). Default 50.
@@ -51,7 +52,9 @@ pub struct IkSettings {
     pub max_step: Real,
     /// Stall detection: a step whose largest entry is below this (or three iterations that each
     /// improve the weighted pose cost by less than 0.1 %), without convergence, ends the
-    /// call with [`IkStatus::OutOfReach`](super::IkStatus::OutOfReach) \[rad\]. Default 1e-6.
+    /// call with [`IkStatus::OutOfReach`](super::IkStatus::OutOfReach) \[rad\]; the first such
+    /// stall with the posture row on continues without it (module doc of [`crate::ik`]).
+    /// Default 1e-6.
     pub stall_tolerance: Real,
     /// Largest accepted deviation of the target quaternion's norm from 1 \[1\]; within it the
     /// quaternion is normalised, beyond it the call is an error. Default 1e-6.
