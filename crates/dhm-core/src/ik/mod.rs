@@ -634,7 +634,7 @@ impl LimbIk {
                 None => (IkStatus::IterationLimit, q, ev),
             };
             if stalled && !pose_ok && !polishing && had_posture && !beyond_reach {
-                // Off a reachable target with the posture row on: the posture may pull against
+                // Off a target within the reach sphere, with the posture row on: it may pull against
                 // a binding collision row or bound, for which the QP gives up a little of the
                 // pose. The pose has priority: go on without the posture row from here (its
                 // progress is kept).
