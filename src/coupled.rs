@@ -51,7 +51,7 @@ use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeM
 use dhm_core::algo;
 use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
 use dhm_core::ik::IkStatus;
-use dhm_core::math::DVec;
+use dhm_core::math::{first_out_of_range, Bound, DVec};
 use dhm_core::spatial::{Force, SpatialTransform};
 use dhm_core::{BaseMotion, ControlParams, Data, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError};
 use nalgebra::{Isometry3, Translation3, Vector3};
@@ -313,10 +313,9 @@ impl CoupledSim {
 
     /// Runs the settling phases (aircraft frozen at trim, time not advanced).
     fn settle(&mut self, s: &SettleSpec) -> Result<(), CoupledError> {
-        for (name, v) in [("settle.reach_s", s.reach_s), ("settle.hold_s", s.hold_s), ("settle.engage_s", s.engage_s), ("settle.release_s", s.release_s)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(CoupledError::Invalid { key: name.into(), why: format!("must be finite and >= 0, got {v}") });
-            }
+        let times = [("settle.reach_s", s.reach_s), ("settle.hold_s", s.hold_s), ("settle.engage_s", s.engage_s), ("settle.release_s", s.release_s)];
+        if let Some((name, why)) = first_out_of_range(&times, Bound::NonNegative) {
+            return Err(CoupledError::Invalid { key: name.into(), why });
         }
         // Seat motion of the trimmed flight for the reset of the filters.
         let base = self.seat_base_motion()?.0;

@@ -18,6 +18,7 @@
 //! the paper's "slow" cognitive controller. `k_i = 0.05 /s` removes a steady bank over some
 //! ten seconds; `k_d = 0.05 s` adds roll-rate damping. Output limited to the stick travel.
 
+use dhm_core::math::{first_out_of_range, Bound};
 use serde::{Deserialize, Serialize};
 
 /// Gains and limits of the roll PID.
@@ -60,10 +61,8 @@ impl Default for RollPidParams {
 impl RollPidParams {
     /// Checks: finite gains ≥ 0, finite output limits with `min < max`.
     pub fn validate(&self) -> Result<(), String> {
-        for (k, v) in [("kp", self.kp), ("ki_per_s", self.ki_per_s), ("kd_s", self.kd_s)] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{k}: must be finite and >= 0, got {v}"));
-            }
+        if let Some((k, why)) = first_out_of_range(&[("kp", self.kp), ("ki_per_s", self.ki_per_s), ("kd_s", self.kd_s)], Bound::NonNegative) {
+            return Err(format!("{k}: {why}"));
         }
         let [lo, hi] = self.output_limits_rad;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {

@@ -22,6 +22,7 @@
 //! imaginary axes); [`GripParams::check_step`] computes it.
 
 use super::CockpitError;
+use dhm_core::math::{first_out_of_range, Bound};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use serde::Deserialize;
 
@@ -100,17 +101,16 @@ pub const RK4_LAMBDA_DT_LIMIT: f64 = 2.5;
 impl GripParams {
     /// Checks the ranges (finite, > 0).
     pub fn validate(&self) -> Result<(), CockpitError> {
-        for (k, v) in [
+        let fields = [
             ("translational_stiffness_n_per_m", self.translational_stiffness_n_per_m),
             ("translational_damping_ns_per_m", self.translational_damping_ns_per_m),
             ("rotational_stiffness_nm_per_rad", self.rotational_stiffness_nm_per_rad),
             ("rotational_damping_nms_per_rad", self.rotational_damping_nms_per_rad),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(CockpitError::Invalid { key: format!("grip.{k}"), why: format!("must be finite and > 0, got {v}") });
-            }
+        ];
+        match first_out_of_range(&fields, Bound::Positive) {
+            Some((k, why)) => Err(CockpitError::Invalid { key: format!("grip.{k}"), why }),
+            None => Ok(()),
         }
-        Ok(())
     }
 
     /// Frequencies, damping ratios and `|λ| dt` of the grip acting on a hand of mass

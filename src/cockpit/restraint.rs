@@ -23,6 +23,7 @@
 //! a cockpit file has no `[restraint]`) hold nothing: the paper's pelvis-only attachment.
 
 use super::CockpitError;
+use dhm_core::math::{first_out_of_range, Bound};
 use nalgebra::Vector3;
 use serde::Deserialize;
 
@@ -44,17 +45,16 @@ pub struct RestraintParams {
 impl RestraintParams {
     /// Checks that every value is finite and ≥ 0.
     pub fn validate(&self) -> Result<(), CockpitError> {
-        for (key, v) in [
+        let fields = [
             ("restraint.backrest_stiffness_n_per_m", self.backrest_stiffness_n_per_m),
             ("restraint.backrest_damping_ns_per_m", self.backrest_damping_ns_per_m),
             ("restraint.harness_stiffness_n_per_m", self.harness_stiffness_n_per_m),
             ("restraint.harness_damping_ns_per_m", self.harness_damping_ns_per_m),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(CockpitError::Invalid { key: key.into(), why: format!("must be finite and >= 0, got {v}") });
-            }
+        ];
+        match first_out_of_range(&fields, Bound::NonNegative) {
+            Some((key, why)) => Err(CockpitError::Invalid { key: key.into(), why }),
+            None => Ok(()),
         }
-        Ok(())
     }
 }
 

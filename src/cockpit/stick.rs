@@ -37,6 +37,7 @@
 use super::grip::FrameMotion;
 use super::CockpitError;
 use aircraft::{ControlLimits, Controls, HingeMoments};
+use dhm_core::math::{first_out_of_range, Bound};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 /// Geometry and dynamic parameters of the stick (from the cockpit file's `[stick]`).
@@ -78,10 +79,8 @@ impl StickParams {
             ("inertia_aileron_kg_m2", self.inertia_kg_m2[0]),
             ("inertia_elevator_kg_m2", self.inertia_kg_m2[1]),
         ];
-        for (k, v) in pos {
-            if !(v.is_finite() && v > 0.0) {
-                return bad(k, format!("must be finite and > 0, got {v}"));
-            }
+        if let Some((k, why)) = first_out_of_range(&pos, Bound::Positive) {
+            return bad(k, why);
         }
         let nonneg = [
             ("damping_aileron_nms_per_rad", self.damping_nms_per_rad[0]),
@@ -91,10 +90,8 @@ impl StickParams {
             ("end_stop_stiffness_nm_per_rad", self.end_stop_stiffness_nm_per_rad),
             ("end_stop_damping_nms_per_rad", self.end_stop_damping_nms_per_rad),
         ];
-        for (k, v) in nonneg {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(k, format!("must be finite and >= 0, got {v}"));
-            }
+        if let Some((k, why)) = first_out_of_range(&nonneg, Bound::NonNegative) {
+            return bad(k, why);
         }
         Ok(())
     }

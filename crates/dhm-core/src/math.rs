@@ -28,3 +28,37 @@ pub type Mat6x = na::Matrix6xX<Real>;
 pub fn skew(v: &Vec3) -> Mat3 {
     Mat3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
+
+/// The range a checked parameter must lie in (see [`first_out_of_range`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Bound {
+    /// Finite and > 0.
+    Positive,
+    /// Finite and ≥ 0.
+    NonNegative,
+}
+
+/// The first `(name, value)` of `fields` that is not finite or outside `bound`, with the reason
+/// (`"must be finite and > 0, got -1"`), so that a validation can name the key in its typed error.
+pub fn first_out_of_range<'a>(fields: &[(&'a str, Real)], bound: Bound) -> Option<(&'a str, String)> {
+    let (ok, op): (fn(Real) -> bool, &str) = match bound {
+        Bound::Positive => (|v| v > 0.0, ">"),
+        Bound::NonNegative => (|v| v >= 0.0, ">="),
+    };
+    fields.iter().find(|(_, v)| !(v.is_finite() && ok(*v))).map(|&(k, v)| (k, format!("must be finite and {op} 0, got {v}")))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_out_of_range_names_the_first_bad_field_and_respects_the_bound() {
+        let f = [("a", 1.0), ("b", 0.0), ("c", Real::NAN)];
+        assert_eq!(first_out_of_range(&f, Bound::Positive), Some(("b", "must be finite and > 0, got 0".to_string())));
+        assert_eq!(first_out_of_range(&f, Bound::NonNegative), Some(("c", "must be finite and >= 0, got NaN".to_string())));
+        assert_eq!(first_out_of_range(&[("d", -1e-300)], Bound::NonNegative).map(|b| b.0), Some("d"));
+        assert_eq!(first_out_of_range(&[("e", Real::INFINITY)], Bound::Positive).map(|b| b.0), Some("e"));
+        assert_eq!(first_out_of_range(&[("a", 1.0), ("b", 0.0)], Bound::NonNegative), None);
+    }
+}

@@ -331,6 +331,19 @@ fn rotating_base_matches_an_explicit_driven_joint() {
     }
 }
 
+/// RNEA of a subtree on its own, its base moving as in the full model's `data` (after forward
+/// kinematics with accelerations), with the full model's q, v, a and external forces gathered.
+fn subtree_rnea(sub: &dhm_core::model::SubModel, data: &dhm_core::model::Data, base: &BaseMotion, [q, v, a]: [&DVec; 3], fext: &[Force]) -> DVec {
+    let m = sub.model.nv();
+    let (mut qs, mut vs, mut as_) = (DVec::zeros(m), DVec::zeros(m), DVec::zeros(m));
+    sub.gather(q, &mut qs);
+    sub.gather(v, &mut vs);
+    sub.gather(a, &mut as_);
+    let fs: Vec<Force> = sub.body_map.iter().map(|b| fext[b.0]).collect();
+    let mut sd = sub.model.make_data();
+    algo::rnea(&sub.model, &mut sd, &sub.base_motion(base, data), &qs, &vs, &as_, Some(&fs)).unwrap().clone()
+}
+
 #[test]
 fn subtree_with_moving_base_reproduces_the_full_model_torques() {
     let mut rng = ChaCha8Rng::seed_from_u64(10);
@@ -346,15 +359,8 @@ fn subtree_with_moving_base_reproduces_the_full_model_torques() {
     let fext = rand_fext(&mut rng, &model);
     let tau = algo::rnea(&model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
     algo::forward_kinematics_acc(&model, &mut data, &base, &q, &v, &a).unwrap();
-    let sub_base = sub.base_motion(&base, &data);
+    let ts = subtree_rnea(&sub, &data, &base, [&q, &v, &a], &fext);
     let m = sub.model.nv();
-    let (mut qs, mut vs, mut as_) = (DVec::zeros(m), DVec::zeros(m), DVec::zeros(m));
-    sub.gather(&q, &mut qs);
-    sub.gather(&v, &mut vs);
-    sub.gather(&a, &mut as_);
-    let fs: Vec<Force> = sub.body_map.iter().map(|b| fext[b.0]).collect();
-    let mut sd = sub.model.make_data();
-    let ts = algo::rnea(&sub.model, &mut sd, &sub_base, &qs, &vs, &as_, Some(&fs)).unwrap().clone();
     let mut tf = DVec::zeros(m);
     sub.gather(&tau, &mut tf);
     assert!((&ts - &tf).amax() < 1e-10 * (1.0 + tf.amax()), "{ts} vs {tf}");
@@ -513,14 +519,7 @@ fn the_humans_arm_alone_with_its_shoulder_as_base_gives_the_full_models_arm_torq
     for limb in hm.limbs() {
         let sub = model.subtree(limb.root_body).unwrap();
         assert_eq!(sub.dof_map, limb.dofs.to_vec());
-        let sub_base = sub.base_motion(&base, &data);
-        let (mut qs, mut vs, mut as_) = (DVec::zeros(7), DVec::zeros(7), DVec::zeros(7));
-        sub.gather(&q, &mut qs);
-        sub.gather(&v, &mut vs);
-        sub.gather(&a, &mut as_);
-        let fs: Vec<Force> = sub.body_map.iter().map(|b| fext[b.0]).collect();
-        let mut sd = sub.model.make_data();
-        let ts = algo::rnea(&sub.model, &mut sd, &sub_base, &qs, &vs, &as_, Some(&fs)).unwrap().clone();
+        let ts = subtree_rnea(&sub, &data, &base, [&q, &v, &a], &fext);
         let tf = DVec::from_iterator(7, limb.dofs.iter().map(|&d| tau[d]));
         assert!((&ts - &tf).amax() < 1e-10 * (1.0 + tf.amax()), "{:?}: {ts} vs {tf}", limb.limb);
     }

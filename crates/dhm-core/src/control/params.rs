@@ -1,7 +1,7 @@
 //! Parameters of the motor controller (paper II-C), read from the `[control]` table of the
 //! human's data file. Every field has a default; units are in the names.
 
-use crate::math::Real;
+use crate::math::{first_out_of_range, Bound, Real};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -102,10 +102,8 @@ impl ControlParams {
             ("damping_ratio", self.damping_ratio),
             ("posture_damping_ratio", self.posture_damping_ratio),
         ];
-        for (k, v) in nonneg {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err((k, format!("must be finite and ≥ 0, got {v}")));
-            }
+        if let Some(bad) = first_out_of_range(&nonneg, Bound::NonNegative) {
+            return Err(bad);
         }
         let pos = [
             ("strength", self.strength),
@@ -118,10 +116,8 @@ impl ControlParams {
             ("passive_limit_min_stiffness_nm_per_rad", self.passive_limit_min_stiffness_nm_per_rad),
             ("posture_natural_frequency_rad_s", self.posture_natural_frequency_rad_s),
         ];
-        for (k, v) in pos {
-            if !(v.is_finite() && v > 0.0) {
-                return Err((k, format!("must be finite and > 0, got {v}")));
-            }
+        if let Some(bad) = first_out_of_range(&pos, Bound::Positive) {
+            return Err(bad);
         }
         for (k, v) in self.stiffness_nm_per_rad.iter().chain(&self.damping_nms_per_rad) {
             if !(v.is_finite() && *v >= 0.0) {

@@ -3,7 +3,7 @@
 
 use super::stm::StmVariant;
 use super::IkError;
-use crate::math::Real;
+use crate::math::{first_out_of_range, Bound, Real};
 use serde::{Deserialize, Serialize};
 
 /// Which bounded least-squares (box-QP) solver runs each IK iteration.
@@ -137,11 +137,6 @@ impl IkSettings {
             ("stm_reference_arm_length", self.stm_reference_arm_length),
             ("nullspace_damping", self.nullspace_damping),
         ];
-        for (name, v) in positive {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(IkError::Settings(format!("{name} must be finite and > 0, got {v}")));
-            }
-        }
         let non_negative = [
             ("posture_weight", self.posture_weight),
             ("stall_tolerance", self.stall_tolerance),
@@ -151,10 +146,9 @@ impl IkSettings {
             ("leg_ankle_posture[0]", self.leg_ankle_posture[0].abs()),
             ("leg_ankle_posture[1]", self.leg_ankle_posture[1].abs()),
         ];
-        for (name, v) in non_negative {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(IkError::Settings(format!("{name} must be finite and >= 0, got {v}")));
-            }
+        let bad = first_out_of_range(&positive, Bound::Positive).or_else(|| first_out_of_range(&non_negative, Bound::NonNegative));
+        if let Some((name, why)) = bad {
+            return Err(IkError::Settings(format!("{name} {why}")));
         }
         if self.max_iterations == 0 {
             return Err(IkError::Settings("max_iterations must be >= 1".into()));
