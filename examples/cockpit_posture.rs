@@ -50,7 +50,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let model = human.model();
     let layout = CockpitLayout::builtin();
     let dofs = human.human_model().limb(Limb::RightArm).dofs;
-    let mut q = human.human_model().q_seated.clone();
+    let mut q = human.human_model().q_rest.clone();
     let (lo, hi) = model.position_limits();
     for (k, (&d, a)) in dofs.iter().zip(posture_deg).enumerate() {
         let v = a.to_radians();

@@ -61,7 +61,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let base = BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81));
     let mut data = m.make_data();
     let z = DVec::zeros(m.nv());
-    let tau = rnea(m, &mut data, &base, &h.q_seated, &z, &z, None)?.clone();
+    let tau = rnea(m, &mut data, &base, &h.q_rest, &z, &z, None)?.clone();
 
     println!("\n{:>3} {:<18} {:>15} {:>19} {:>10} {:>11} {:>7}", "DOF", "joint", "range [deg]", "torque limits [N·m]", "seated [°]", "hold [N·m]", "use [%]");
     for (i, name) in m.dof_names().enumerate() {
@@ -76,7 +76,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             l.q_max.to_degrees(),
             l.tau_min,
             l.tau_max,
-            h.q_seated[i].to_degrees(),
+            h.q_rest[i].to_degrees(),
             tau[i],
             util
         );
@@ -92,7 +92,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         let out = serde_json::json!({
             "model": m.name,
             "joint_names": m.dof_names().collect::<Vec<_>>(),
-            "q_seated_rad": h.q_seated.as_slice(),
+            "q_rest_rad": h.q_rest.as_slice(),
             "holding_torques_nm": tau.as_slice(),
             "segment_masses_kg": segments,
             "total_mass_kg": m.total_mass(),

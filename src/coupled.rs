@@ -8,7 +8,7 @@
 //! 3. stick kinematics: the grip frame of the stick at the reference angles, in the pelvis
 //!    frame, is the right hand's IK target ([`CockpitLayout::pelvis_from_stick_grip`]); left hand
 //!    and feet hold their rest targets (the cockpit's rest poses);
-//! 4. the human: [`Human::step_sensed`] with the seat's motion, the grip wrench on `r_grip` and
+//! 4. the human: [`Human::step`] with the seat's motion, the grip wrench on `r_grip` and
 //!    the seat back's or harness's force on the thorax ([`Restraint`], from the state at the
 //!    start of the step); the arm's feed-forward senses the whole grip wrench or, with
 //!    [`FeedForwardWrench::StickLoad`], only its load part ([`crate::cockpit::Stick::load_force`]);
@@ -51,9 +51,9 @@ use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeM
 use dhm_core::algo;
 use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
 use dhm_core::ik::IkStatus;
-use dhm_core::math::{first_out_of_range, Bound, DVec};
+use dhm_core::math::{first_out_of_range, Bound};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, Data, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError, SeatMotion, StepInputs};
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 /// Errors of the coupled simulation.
@@ -175,9 +175,6 @@ pub struct CoupledSim {
     /// `hand_from_grasp`: where the stick grip sits in the hand's `r_grip` frame (module doc).
     grasp: Isometry3<f64>,
     rest_targets: [SpatialTransform; 3],
-    fk: Data,
-    q: DVec,
-    v: DVec,
     sample: Option<Sample>,
     ik_failures: usize,
     ik_stats: IkStats,
@@ -267,14 +264,13 @@ impl CoupledSim {
         let mut fk = model.make_data();
         // The seat back and harness meet the thorax where it sits in the seated posture.
         let (anchor, normal) = {
-            let q = &human.human_model().q_seated;
+            let q = &human.human_model().q_rest;
             algo::forward_kinematics(model, &mut fk, &BaseMotion::fixed(Vector3::zeros()), q).map_err(dim_err)?;
             let f = model.frame(thorax_frame);
             let x = fk.world_from_body[f.body.0] * f.body_from_frame;
             (x.translation, x.rotation.column(0).into_owned())
         };
         let restraint = Restraint::new(layout.restraint, anchor, normal)?;
-        let nv = model.nv();
         let rest_targets = [
             iso_to_st(&layout.in_pelvis(&layout.seat_from_left_hand_rest)),
             iso_to_st(&layout.in_pelvis(&layout.seat_from_right_foot_rest)),
@@ -297,9 +293,6 @@ impl CoupledSim {
             hand_frame,
             grasp: Isometry3::identity(),
             rest_targets,
-            fk,
-            q: DVec::zeros(nv),
-            v: DVec::zeros(nv),
             sample: None,
             ik_failures: 0,
             ik_stats: IkStats::default(),
@@ -323,7 +316,7 @@ impl CoupledSim {
         let dt = self.dt;
         let n = move |d: f64| (d / dt).round() as usize;
         // The tips' poses in the seated posture: the start of the reach.
-        let start: Vec<SpatialTransform> = self.human.step(dt, &base, &[None; 4], &[])?.limbs.iter().map(|l| l.tip_pose).collect();
+        let start: Vec<SpatialTransform> = self.human.step(dt, &StepInputs::new(base))?.limbs.iter().map(|l| l.tip_pose).collect();
         let goal = [self.hand_target(&StickReference::default()), self.rest_targets[0], self.rest_targets[1], self.rest_targets[2]];
         let nr = n(s.reach_s).max(1);
         for i in 0..nr {
@@ -337,8 +330,7 @@ impl CoupledSim {
             self.advance(Mode { grip_factor: 0.0, stick_free: false, flying: false })?;
         }
         // The hand closes on the grip where it is: the grasp.
-        self.update_kinematics()?;
-        let hand = self.frame_motion(self.hand_frame).pose;
+        let hand = self.frame_motion(self.hand_frame)?.pose;
         let grip0 = self.layout.pelvis_from_stick_grip(&self.stick, 0.0, 0.0);
         self.grasp = hand.inverse() * grip0;
         let ne = n(s.engage_s).max(1);
@@ -393,12 +385,12 @@ impl CoupledSim {
 
     /// Seat motion for the human (pelvis axes) and the specific force at the stick pivot (seat
     /// axes), with the aircraft's derivative and air data at the current state.
-    fn seat_base_motion(&self) -> Result<(BaseMotion, Vector3<f64>, f64, AirData), CoupledError> {
+    fn seat_base_motion(&self) -> Result<(SeatMotion, Vector3<f64>, f64, AirData), CoupledError> {
         let controls = self.controls();
         let d = self.aircraft.derivatives(self.state.time_s, &self.state, &controls, &self.wind)?;
         let at_pelvis = self.aircraft.seat_motion(&self.state, &d, &self.layout.pelvis_origin_in_body());
         let pm = self.layout.seat_motion_in_pelvis(&at_pelvis);
-        let base = BaseMotion::from_specific_force(SpatialTransform::identity(), pm.omega, Vector3::zeros(), pm.omega_dot, pm.specific_force);
+        let base = SeatMotion { angular_velocity: pm.omega, angular_acceleration: pm.omega_dot, specific_force: pm.specific_force };
         let pivot_body = (self.layout.body_from_seat() * nalgebra::Point3::from(self.stick.params.pivot_in_seat)).coords;
         let at_pivot = self.aircraft.seat_motion(&self.state, &d, &pivot_body);
         let at_cg = self.aircraft.seat_motion(&self.state, &d, &Vector3::zeros());
@@ -410,28 +402,12 @@ impl CoupledSim {
         Ok((base, frames::body_to_human(&at_pivot.specific_force_body), n_z, air))
     }
 
-    /// Forward kinematics (poses and velocities relative to the pelvis) of the human's current
-    /// state, for [`Self::frame_motion`].
-    fn update_kinematics(&mut self) -> Result<(), CoupledError> {
-        let model = self.human.model();
-        let nv = model.nv();
-        let x = &self.human.state().x;
-        self.q.copy_from(&x.rows(0, nv));
-        self.v.copy_from(&x.rows(nv, nv));
-        let rest = BaseMotion::fixed(Vector3::zeros());
-        algo::forward_kinematics_vel(model, &mut self.fk, &rest, &self.q, &self.v).map_err(dim_err)?;
-        Ok(())
-    }
-
-    /// A frame of the human in the pelvis frame with its velocity relative to the pelvis, from
-    /// the last [`Self::update_kinematics`].
-    fn frame_motion(&self, frame: FrameId) -> FrameMotion {
-        let model = self.human.model();
-        let f = model.frame(frame);
-        let pelvis_from_frame = self.fk.world_from_body[f.body.0] * f.body_from_frame;
-        let tw = algo::frame_velocity(model, &self.fk, frame);
-        let r = pelvis_from_frame.rotation;
-        FrameMotion { pose: pelvis_from_frame.to_isometry(), linear_velocity: r * tw.linear, angular_velocity: r * tw.angular }
+    /// A frame of the human in the pelvis frame with its velocity relative to the pelvis, at the
+    /// human's current state.
+    fn frame_motion(&self, frame: FrameId) -> Result<FrameMotion, CoupledError> {
+        let pose = self.human.frame_pose(frame)?;
+        let tw = self.human.frame_velocity(frame)?;
+        Ok(FrameMotion { pose: pose.to_isometry(), linear_velocity: tw.linear, angular_velocity: tw.angular })
     }
 
     /// Advances the whole system by one step `dt` (module doc).
@@ -482,9 +458,8 @@ impl CoupledSim {
         let controls = self.controls();
         let hinge = self.aircraft.hinge_moments(&self.state, &controls, &self.wind)?;
         // 5. grip wrench from the start-of-step states (pelvis frame).
-        self.update_kinematics()?;
-        let hand = self.frame_motion(self.hand_frame);
-        let thorax = self.frame_motion(self.thorax_frame);
+        let hand = self.frame_motion(self.hand_frame)?;
+        let thorax = self.frame_motion(self.thorax_frame)?;
         let restraint_n = self.restraint.normal_force(&thorax.pose.translation.vector, &thorax.linear_velocity);
         let pelvis_from_seat = self.layout.pelvis_from_seat();
         let gs = self.stick.grip_motion_in_seat(&self.stick_state);
@@ -524,7 +499,7 @@ impl CoupledSim {
                 [Some(Force::new(r_grasp.cross(&f), f)), None, None, None]
             }
         };
-        let out = self.human.step_sensed(dt, &base, &targets, &ext, &sensed)?;
+        let out = self.human.step(dt, &StepInputs { seat: base, targets, wrenches: &ext, sensed })?;
         self.ik_failures += out.limbs.iter().filter(|l| l.ik_held).count();
         if let (true, Some(ik)) = (mode.flying, &out.limbs[0].ik) {
             let st = &mut self.ik_stats;
@@ -769,7 +744,7 @@ impl CoupledSim {
         out.push(self.layout.body_from_seat());
         out.push(self.layout.seat_from_pelvis);
         out.push(self.stick.seat_from_shaft(st.aileron_rad, st.elevator_rad));
-        for p in &self.fk.parent_from_body {
+        for p in &self.human.kinematics().parent_from_body {
             out.push(p.to_isometry());
         }
     }

@@ -29,7 +29,7 @@ fn builtin_layout_seats_a_p50_male_as_the_brief_says() {
     let human = dhm::core::Human::builtin().expect("built-in pilot");
     let model = human.model();
     let mut data = model.make_data();
-    dhm::core::algo::forward_kinematics(model, &mut data, &dhm::core::BaseMotion::fixed(Vector3::zeros()), &human.human_model().q_seated).expect("fk");
+    dhm::core::algo::forward_kinematics(model, &mut data, &dhm::core::BaseMotion::fixed(Vector3::zeros()), &human.human_model().q_rest).expect("fk");
     let f = model.frame(model.frame_id("r_shoulder").expect("frame"));
     let shoulder = layout.seat_from_pelvis * Point3::from((data.world_from_body[f.body.0] * f.body_from_frame).translation);
     let d = (grip - shoulder.coords).norm();

@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use dhm_core::math::Vec3;
 use dhm_core::spatial::SpatialTransform;
-use dhm_core::{BaseMotion, Human, Integrator};
+use dhm_core::{Human, Integrator, SeatMotion, StepInputs};
 
 fn bench(c: &mut Criterion) {
     let g = Vec3::new(0.0, 0.0, -9.81);
@@ -17,8 +17,8 @@ fn bench(c: &mut Criterion) {
         let mut h = Human::builtin().expect("the built-in human builds");
         h.set_ik_every(ik_every);
         h.set_integrator(integrator);
-        let seat = BaseMotion::fixed(g);
-        let out = h.step(1e-3, &seat, &[None; 4], &[]).expect("first step");
+        let seat = SeatMotion::at_rest(g);
+        let out = h.step(1e-3, &StepInputs::new(seat)).expect("first step");
         let rest: Vec<_> = out.limbs.iter().map(|l| Some(l.tip_pose)).collect();
         let mut targets = [rest[0], rest[1], rest[2], rest[3]];
         let centre = rest[0].expect("right hand pose");
@@ -30,7 +30,7 @@ fn bench(c: &mut Criterion) {
                 let phase = k as f64 * 1e-3 * std::f64::consts::PI;
                 targets[0] =
                     Some(SpatialTransform { translation: centre.translation + Vec3::new(0.0, 0.02 * phase.sin(), 0.02 * (phase.cos() - 1.0)), ..centre });
-                h.step(1e-3, &seat, &targets, &[]).map(|o| o.tau[0])
+                h.step(1e-3, &StepInputs::new(seat).with_targets(targets)).map(|o| o.tau[0])
             })
         });
     }

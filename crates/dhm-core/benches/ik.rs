@@ -3,10 +3,10 @@
 //! on each of four limbs), for both QP backends. Iterations per call are printed.
 
 use criterion::{criterion_group, criterion_main, Criterion};
-use dhm_core::ik::{IkSettings, IkTarget, LimbIk, LimbKind, QpBackend, TorsoPrism, Vec7};
+use dhm_core::ik::{IkSettings, IkTarget, LimbIk, QpBackend, TorsoPrism, Vec7};
 use dhm_core::math::{Mat3, Real, Vec3};
 use dhm_core::spatial::{Inertia, SpatialTransform};
-use dhm_core::{samples, JointKind, Model, ModelBuilder};
+use dhm_core::{samples, JointKind, Limb, Model, ModelBuilder};
 use std::hint::black_box;
 
 fn mirrored(model: &Model) -> Model {
@@ -48,9 +48,9 @@ fn leg() -> Model {
     b.build().expect("ok")
 }
 
-fn arm(backend: QpBackend, kind: LimbKind) -> LimbIk {
-    let model = if kind == LimbKind::LeftArm { mirrored(&samples::arm7()) } else { samples::arm7() };
-    let tip = model.frame_id(if kind == LimbKind::LeftArm { "l_grip" } else { "r_grip" }).expect("frame");
+fn arm(backend: QpBackend, kind: Limb) -> LimbIk {
+    let model = if kind == Limb::LeftArm { mirrored(&samples::arm7()) } else { samples::arm7() };
+    let tip = model.frame_id(if kind == Limb::LeftArm { "l_grip" } else { "r_grip" }).expect("frame");
     LimbIk::new(&model, tip, kind, IkSettings { qp_backend: backend, ..IkSettings::default() }, Some(TorsoPrism::default_for(kind))).expect("arm")
 }
 
@@ -70,7 +70,7 @@ fn bench(c: &mut Criterion) {
     for (backend, label) in [(QpBackend::ActiveSet, "active_set"), (QpBackend::Clarabel, "clarabel")] {
         let mut g = c.benchmark_group("ik");
         // Warm: 1 kHz tracking of the circle; targets precomputed outside the timed closure.
-        let mut ik = arm(backend, LimbKind::RightArm);
+        let mut ik = arm(backend, Limb::RightArm);
         let targets: Vec<IkTarget> = (0..1000).map(|k| circle(&mut ik, &q0, k as Real * 1e-3)).collect();
         ik.solve(&targets[0], Some(q0.as_slice())).expect("solve");
         let (mut k, mut calls, mut its, mut qp_its) = (0usize, 0usize, 0usize, 0u64);
@@ -86,7 +86,7 @@ fn bench(c: &mut Criterion) {
         });
         println!("ik/arm_warm/{label}: {:.2} iterations/call, {:.1} QP iterations/call", its as f64 / calls as f64, qp_its as f64 / calls as f64);
         // Cold: alternate between two far-apart targets, each solved from the other's q.
-        let mut ik = arm(backend, LimbKind::RightArm);
+        let mut ik = arm(backend, Limb::RightArm);
         let qa = v7([0.3, 0.2, 0.0, 0.6, 0.0, 0.0, 0.0]);
         let qb = v7([1.6, 0.9, -0.4, 1.6, 0.5, 0.3, -0.2]);
         let ta = IkTarget::from_transform(&ik.forward(&qa).0);
@@ -108,10 +108,10 @@ fn bench(c: &mut Criterion) {
         let llm = mirrored(&lm);
         let settings = IkSettings { qp_backend: backend, ..IkSettings::default() };
         let mut legs = [
-            LimbIk::new(&lm, lm.frame_id("r_sole").expect("f"), LimbKind::RightLeg, settings.clone(), None).expect("leg"),
-            LimbIk::new(&llm, llm.frame_id("l_sole").expect("f"), LimbKind::LeftLeg, settings, None).expect("leg"),
+            LimbIk::new(&lm, lm.frame_id("r_sole").expect("f"), Limb::RightLeg, settings.clone(), None).expect("leg"),
+            LimbIk::new(&llm, llm.frame_id("l_sole").expect("f"), Limb::LeftLeg, settings, None).expect("leg"),
         ];
-        let mut arms = [arm(backend, LimbKind::RightArm), arm(backend, LimbKind::LeftArm)];
+        let mut arms = [arm(backend, Limb::RightArm), arm(backend, Limb::LeftArm)];
         let ql = v7([0.9, 0.3, 0.2, 1.2, 0.1, 0.1, 0.0]);
         let qleg = v7([1.2, 0.1, 0.0, 1.3, 0.0, -0.1, 0.0]);
         let mut all: Vec<(usize, Vec<IkTarget>)> = Vec::new();

@@ -22,6 +22,10 @@ pub type DVec = na::DVector<Real>;
 pub type DMat = na::DMatrix<Real>;
 /// A 6×n matrix (frame Jacobians), rows `[angular; linear]`.
 pub type Mat6x = na::Matrix6xX<Real>;
+/// A 7-vector: one limb's joint space.
+pub type Vec7 = na::SVector<Real, 7>;
+/// A 7×7 matrix: one limb's joint space.
+pub type Mat7 = na::SMatrix<Real, 7, 7>;
 
 /// The skew-symmetric cross-product matrix `[v]×`, so that `skew(a) * b == a.cross(&b)`.
 #[inline]

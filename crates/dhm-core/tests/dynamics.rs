@@ -510,7 +510,7 @@ fn the_humans_arm_alone_with_its_shoulder_as_base_gives_the_full_models_arm_torq
     let model = &hm.model;
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     let n = model.nv();
-    let (q, v, a) = (&hm.q_seated + rand_vec(&mut rng, n, 0.3), rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 2.0));
+    let (q, v, a) = (&hm.q_rest + rand_vec(&mut rng, n, 0.3), rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 2.0));
     let base = rand_base(&mut rng);
     let fext = rand_fext(&mut rng, model);
     let mut data = model.make_data();

@@ -111,7 +111,7 @@ fn stature_and_sitting_height_match_din() {
     assert!((stature - 1.750).abs() < 0.003, "stature {stature}");
     assert!((frame_pos(&h.model, &q0, "l_sole").z - frame_pos(&h.model, &q0, "r_sole").z).abs() < 1e-12);
     // Seated: the seat plane is the base frame's z = 0; trunk upright.
-    let sitting = frame_pos(&h.model, &h.q_seated, "vertex").z;
+    let sitting = frame_pos(&h.model, &h.q_rest, "vertex").z;
     assert!((sitting - 0.910).abs() < 0.003, "sitting height {sitting}");
     // Eye height standing (DIN 1630 mm).
     let eye = frame_pos(&h.model, &q0, "head").z - frame_pos(&h.model, &q0, "r_sole").z;
@@ -121,7 +121,7 @@ fn stature_and_sitting_height_match_din() {
 #[test]
 fn seated_posture_is_seated() {
     let h = human();
-    let q = &h.q_seated;
+    let q = &h.q_rest;
     let knee = frame_pos(&h.model, q, "r_knee");
     let hip = frame_pos(&h.model, q, "r_hip");
     let sole = frame_pos(&h.model, q, "r_sole");
@@ -250,9 +250,9 @@ fn every_shipped_data_file_loads_and_evaluates() {
         let mut data = h.model.make_data();
         let base = BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81));
         let z = DVec::zeros(h.model.nv());
-        let tau = rnea(&h.model, &mut data, &base, &h.q_seated, &z, &z, None).expect("rnea");
+        let tau = rnea(&h.model, &mut data, &base, &h.q_rest, &z, &z, None).expect("rnea");
         assert!(tau.iter().all(|x| x.is_finite()), "{}", p.display());
-        let (c, mass) = center_of_mass(&h.model, &mut data, &base, &h.q_seated).expect("com");
+        let (c, mass) = center_of_mass(&h.model, &mut data, &base, &h.q_rest).expect("com");
         assert!(c.iter().all(|x| x.is_finite()) && mass > 0.0);
         n += 1;
     }
@@ -268,7 +268,7 @@ fn scales_with_subject() {
     let q0 = DVec::zeros(34);
     let stature = frame_pos(&h.model, &q0, "vertex").z - frame_pos(&h.model, &q0, "r_sole").z;
     assert!((stature - 1.90).abs() < 1e-9);
-    let sitting = frame_pos(&h.model, &h.q_seated, "vertex").z;
+    let sitting = frame_pos(&h.model, &h.q_rest, "vertex").z;
     assert!((sitting - 0.910 * 1.90 / 1.75).abs() < 1e-9);
     let (lo, _) = h.model.torque_limits();
     assert!((lo[h.model.dof_index("r_knee_flex").expect("knee")] + 224.0 * 95.0 / 80.0).abs() < 1e-9);

@@ -6,7 +6,7 @@ use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
 use dhm_core::ik::IkSettings;
 use dhm_core::math::{Real, Vec3};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, Human, HumanError};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, Human, HumanError, SeatMotion, StepInputs};
 
 const G: Vec3 = Vec3::new(0.0, 0.0, -9.81);
 const DT: Real = 1e-3;
@@ -15,7 +15,7 @@ fn human(params: ControlParams) -> Human {
     let data = BodyData::builtin_male().unwrap();
     let hm = HumanModel::build(&data, &Subject::default_for(&data)).unwrap();
     let mut h = Human::new(hm, params, IkSettings::default()).unwrap();
-    h.reset(&BaseMotion::fixed(G));
+    h.reset(&SeatMotion::at_rest(G));
     h
 }
 
@@ -23,11 +23,11 @@ fn human(params: ControlParams) -> Human {
 /// settles for 1 s on them (the IK's posture row first moves the arms in their nullspace
 /// towards the natural posture).
 fn rest_targets(h: &mut Human) -> [Option<SpatialTransform>; 4] {
-    let out = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &[]).unwrap();
+    let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G))).unwrap();
     let t: Vec<_> = out.limbs.iter().map(|l| Some(l.tip_pose)).collect();
     let t = [t[0], t[1], t[2], t[3]];
     for _ in 0..1000 {
-        h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap();
+        h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(t)).unwrap();
     }
     t
 }
@@ -43,7 +43,7 @@ fn seated_human_holds_its_posture_for_10_s() {
     let mut max_drift: Real = 0.0;
     let mut max_defl: Real = 0.0;
     for _ in 0..10_000 {
-        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &[]).unwrap();
+        let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets)).unwrap();
         for (l, t) in out.limbs.iter().zip(&targets) {
             max_drift = max_drift.max((l.tip_pose.translation - t.unwrap().translation).norm());
         }
@@ -70,7 +70,7 @@ fn hand_follows_a_10_cm_circle_at_half_a_hertz() {
         let offset = Vec3::new(0.0, 0.1 * ramp * phase.sin(), 0.1 * ramp * phase.cos());
         let target = SpatialTransform { translation: centre.translation + offset, ..centre };
         targets[0] = Some(target);
-        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &[]).unwrap();
+        let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets)).unwrap();
         if t > 1.0 {
             max_err = max_err.max((out.limbs[0].tip_pose.translation - last_target.translation).norm());
         }
@@ -90,10 +90,10 @@ fn peak_arm_deflection_after_seat_step(t_r: Real) -> Real {
     let targets = rest_targets(&mut h);
     let dofs = [h.model().dof_index("r_shoulder_flex").unwrap(), h.model().dof_index("r_elbow_flex").unwrap()];
     // The seat accelerates upward by 5 m/s² at t = 0 (specific force 14.81 m/s² up).
-    let seat = BaseMotion::from_classical(SpatialTransform::identity(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::new(0.0, 0.0, 5.0), G);
+    let seat = SeatMotion::from_acceleration(Vec3::zeros(), Vec3::zeros(), Vec3::new(0.0, 0.0, 5.0), G);
     let mut peak: Real = 0.0;
     for _ in 0..800 {
-        let out = h.step(DT, &seat, &targets, &[]).unwrap();
+        let out = h.step(DT, &StepInputs::new(seat).with_targets(targets)).unwrap();
         for &d in &dofs {
             peak = peak.max(out.deflection[d].abs());
         }
@@ -129,7 +129,7 @@ fn divergent_field_run(params: ControlParams, k_field: Real, field_s: Real, tota
             dev *= 0.1 / dev.norm();
         }
         let w = if on { vec![ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), dev * k_field) }] } else { vec![] };
-        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets).with_wrenches(&w)).unwrap();
         p = out.limbs[0].tip_pose.translation;
         let ka = (out.limbs[0].k_a.norm(), out.limbs[0].d_a.norm());
         if on {
@@ -180,7 +180,7 @@ fn hand_load_run(strength: Real, load_n: Real) -> ([Real; 7], [Real; 7], Real) {
         let force = Vec3::new(0.0, 0.0, -f);
         let r = tip_rot * wrist_in_grip;
         let w = [ExternalWrench { frame: grip, wrench: Force::new(r.cross(&force), force) }];
-        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets).with_wrenches(&w)).unwrap();
         tip_rot = out.limbs[0].tip_pose.rotation;
         for (j, &d) in dofs.iter().enumerate() {
             util[j] = Real::max(util[j], out.utilisation[d].abs());
@@ -246,27 +246,22 @@ fn reduced_strength_saturates_under_a_load_full_strength_holds() {
 fn restored_state_reproduces_the_run_bit_for_bit() {
     let mut h = human(ControlParams::default());
     let targets = rest_targets(&mut h);
-    let seat = BaseMotion::from_specific_force(
-        SpatialTransform::identity(),
-        Vec3::new(0.1, -0.2, 0.05),
-        Vec3::new(60.0, 0.0, 0.0),
-        Vec3::new(1.0, 0.5, 0.0),
-        Vec3::new(0.5, 3.0, 9.81),
-    );
+    let seat =
+        SeatMotion { angular_velocity: Vec3::new(0.1, -0.2, 0.05), angular_acceleration: Vec3::new(1.0, 0.5, 0.0), specific_force: Vec3::new(0.5, 3.0, 9.81) };
     for _ in 0..100 {
-        h.step(DT, &seat, &targets, &[]).unwrap();
+        h.step(DT, &StepInputs::new(seat).with_targets(targets)).unwrap();
     }
     let saved = serde_json::to_string(h.state()).unwrap();
     let bits = |h: &Human| h.state().x.iter().chain(h.state().q_ik.iter()).map(|x| x.to_bits()).collect::<Vec<_>>();
     let mut a = Vec::new();
     for _ in 0..200 {
-        let tau = h.step(DT, &seat, &targets, &[]).unwrap().tau.clone();
+        let tau = h.step(DT, &StepInputs::new(seat).with_targets(targets)).unwrap().tau.clone();
         a.push((bits(&h), tau));
     }
     let mut h2 = human(ControlParams::default());
     h2.set_state(serde_json::from_str(&saved).unwrap()).unwrap();
     for (k, (state_a, tau_a)) in a.iter().enumerate() {
-        let tau_b = h2.step(DT, &seat, &targets, &[]).unwrap().tau.clone();
+        let tau_b = h2.step(DT, &StepInputs::new(seat).with_targets(targets)).unwrap().tau.clone();
         assert!(tau_a.iter().zip(tau_b.iter()).all(|(x, y)| x.to_bits() == y.to_bits()), "τ differs at step {k}");
         assert!(*state_a == bits(&h2), "the whole state (q, v, filters, K_a, D_a, q_ik) differs at step {k}");
     }
@@ -283,7 +278,8 @@ fn sideways_load_hand_offset(sensed: impl Fn(&Force) -> Option<Force>) -> Vec3 {
     for k in 0..4000 {
         let f = Force::new(Vec3::zeros(), Vec3::new(0.0, 30.0 * (k as Real * DT).min(1.0), 0.0));
         let w = [ExternalWrench { frame: grip, wrench: f }];
-        let out = h.step_sensed(DT, &BaseMotion::fixed(G), &targets, &w, &[sensed(&f), None, None, None]).unwrap();
+        let out =
+            h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets).with_wrenches(&w).with_sensed([sensed(&f), None, None, None])).unwrap();
         offset = out.limbs[0].tip_pose.translation - targets[0].unwrap().translation;
     }
     offset
@@ -309,29 +305,29 @@ fn the_feed_forward_compensates_the_wrench_it_senses() {
 #[test]
 fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     let mut h = human(ControlParams::default());
-    let mut seat = BaseMotion::fixed(G);
-    seat.acceleration.linear.z = f64::NAN;
-    let e = h.step(DT, &seat, &[None; 4], &[]).unwrap_err();
-    assert!(matches!(e, HumanError::NonFinite { .. }) && e.to_string().contains("seat acceleration"), "{e}");
+    let mut seat = SeatMotion::at_rest(G);
+    seat.specific_force.z = f64::NAN;
+    let e = h.step(DT, &StepInputs::new(seat)).unwrap_err();
+    assert!(matches!(e, HumanError::NonFinite { .. }) && e.to_string().contains("seat specific force"), "{e}");
     let grip = h.model().frame_id("r_grip").unwrap();
     let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::new(f64::INFINITY, 0.0, 0.0), Vec3::zeros()) }];
-    let e = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &w).unwrap_err();
+    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w)).unwrap_err();
     assert!(e.to_string().contains("external wrench"), "{e}");
     let sensed = [None, Some(Force::new(Vec3::zeros(), Vec3::new(0.0, f64::NAN, 0.0))), None, None];
-    let e = h.step_sensed(DT, &BaseMotion::fixed(G), &[None; 4], &[], &sensed).unwrap_err();
+    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_sensed(sensed)).unwrap_err();
     assert!(e.to_string().contains("sensed tip wrench of LeftArm") && e.to_string().contains("index 4"), "{e}");
     let mut t = [None; 4];
     t[0] = Some(SpatialTransform { translation: Vec3::new(0.3, f64::NAN, 0.0), ..SpatialTransform::identity() });
-    let e = h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap_err();
+    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(t)).unwrap_err();
     assert!(e.to_string().contains("target of RightArm") && e.to_string().contains("index 10"), "{e}");
     t[0] = Some(SpatialTransform::new(dhm_core::math::Mat3::identity() * 2.0, Vec3::new(0.3, 0.0, 0.0)));
-    let e = h.step(DT, &BaseMotion::fixed(G), &t, &[]).unwrap_err();
+    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(t)).unwrap_err();
     assert!(e.to_string().contains("not a proper rotation"), "{e}");
     // A finite but absurd wrench drives the state to infinity: the step fails, naming the state
     // entry, and leaves the state as it was.
     let before = h.state().clone();
     let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
-    let e = h.step(DT, &BaseMotion::fixed(G), &[None; 4], &w).unwrap_err();
+    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w)).unwrap_err();
     assert!(e.to_string().contains("non-finite value in state"), "{e}");
     assert_eq!(h.state(), &before);
     let mut bad = h.state().clone();
@@ -374,7 +370,7 @@ fn a_joint_pushed_past_its_range_is_stopped_by_its_passive_limit() {
     let mut passive_seen = false;
     let dofs = arm_dofs(&h);
     for _ in 0..3000 {
-        let out = h.step(DT, &BaseMotion::fixed(G), &targets, &w).unwrap();
+        let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets).with_wrenches(&w)).unwrap();
         for d in dofs {
             worst = worst.max(out.q[d] - q_max[d]).max(q_min[d] - out.q[d]);
             passive_seen |= out.tau_passive[d] != 0.0;

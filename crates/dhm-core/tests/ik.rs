@@ -3,9 +3,7 @@
 //! projected-gradient solver, bad input, settings.
 #![allow(clippy::unwrap_used)] // fixed test data
 
-use dhm_core::ik::{
-    stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LimbKind, LinearRow, Mat7, QpBackend, TorsoPrism, Vec7, MAX_ROWS,
-};
+use dhm_core::ik::{stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LinearRow, Mat7, QpBackend, TorsoPrism, Vec7, MAX_ROWS};
 use dhm_core::math::{Mat3, Real, UnitQuat, Vec3};
 use dhm_core::spatial::{Inertia, SpatialTransform};
 use dhm_core::{samples, FrameId, Joint, JointKind, Model, ModelBuilder};
@@ -57,30 +55,30 @@ fn right_leg() -> Model {
 }
 
 #[derive(Clone)]
-struct Limb {
+struct TestLimb {
     model: Model,
     tip: FrameId,
-    kind: LimbKind,
+    kind: dhm_core::Limb,
 }
 
-fn limbs() -> Vec<Limb> {
+fn limbs() -> Vec<TestLimb> {
     let arm = samples::arm7();
     let left = mirrored(&arm);
     let leg = right_leg();
     let left_leg = mirrored(&leg);
     let mk = |model: Model, tip: &str, kind| {
         let tip = model.frame_id(tip).unwrap();
-        Limb { model, tip, kind }
+        TestLimb { model, tip, kind }
     };
     vec![
-        mk(arm, "r_grip", LimbKind::RightArm),
-        mk(left, "l_grip", LimbKind::LeftArm),
-        mk(leg, "r_sole", LimbKind::RightLeg),
-        mk(left_leg, "l_sole", LimbKind::LeftLeg),
+        mk(arm, "r_grip", dhm_core::Limb::RightArm),
+        mk(left, "l_grip", dhm_core::Limb::LeftArm),
+        mk(leg, "r_sole", dhm_core::Limb::RightLeg),
+        mk(left_leg, "l_sole", dhm_core::Limb::LeftLeg),
     ]
 }
 
-fn solver(l: &Limb, settings: IkSettings, torso: Option<TorsoPrism>) -> LimbIk {
+fn solver(l: &TestLimb, settings: IkSettings, torso: Option<TorsoPrism>) -> LimbIk {
     LimbIk::new(&l.model, l.tip, l.kind, settings, torso).unwrap()
 }
 
@@ -301,7 +299,7 @@ fn forearm_distance(ik: &mut LimbIk, q: &Vec7, b: &TorsoPrism) -> Real {
 
 fn collision_sweep(with_torso: bool) -> (Real, usize) {
     let l = &limbs()[0];
-    let torso = TorsoPrism::default_for(LimbKind::RightArm);
+    let torso = TorsoPrism::default_for(dhm_core::Limb::RightArm);
     let mut ik = solver(l, IkSettings::default(), with_torso.then_some(torso));
     let x0 = ik.forward(&v7([0.3, 0.0, 0.8, 1.2, 0.0, 0.0, 0.0])).0;
     let mut min_d = Real::INFINITY;
@@ -338,7 +336,7 @@ fn collision_sweep_never_enters_the_torso() {
 fn circle_tracking_is_continuous() {
     // A 0.05 m circle in the frontal plane at 1 Hz, sampled at 1 kHz, warm started.
     let l = &limbs()[0];
-    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(LimbKind::RightArm)));
+    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(dhm_core::Limb::RightArm)));
     // Centre and hand orientation from the natural (STM) posture with the wrist at 0.
     let (lu, lf) = ik.segment_lengths();
     let w = Vec3::new(0.35, -0.1, -0.15);
@@ -405,7 +403,7 @@ fn clarabel_iteration_matches_projected_gradient_and_active_set() {
 #[test]
 fn qp_backends_agree_with_collision_rows() {
     let l = &limbs()[0];
-    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(LimbKind::RightArm)));
+    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(dhm_core::Limb::RightArm)));
     let mut clarabel = ClarabelQp::new().unwrap();
     let mut active = ActiveSetQp::new();
     // Forearm near the chest, target across the body.
@@ -529,14 +527,14 @@ fn malformed_input_is_an_error() {
     assert!(e.to_string().contains("expected length 7, got 6"), "{e}");
     let e = ik.solve(&good, Some(&[0.0, 0.0, Real::INFINITY, 0.0, 0.0, 0.0, 0.0])).unwrap_err();
     assert!(e.to_string().contains("q_start at index 2"), "{e}");
-    let e = LimbIk::new(&l.model, FrameId(99), LimbKind::RightArm, IkSettings::default(), None).err().unwrap();
+    let e = LimbIk::new(&l.model, FrameId(99), dhm_core::Limb::RightArm, IkSettings::default(), None).err().unwrap();
     assert!(e.to_string().contains("frame index 99"), "{e}");
-    let e = LimbIk::new(&l.model, l.tip, LimbKind::LeftArm, IkSettings::default(), None).err().unwrap();
+    let e = LimbIk::new(&l.model, l.tip, dhm_core::Limb::LeftArm, IkSettings::default(), None).err().unwrap();
     assert!(e.to_string().contains("CONVENTIONS.md"), "{e}");
     let tree = samples::random_tree(5, 1);
-    let e = LimbIk::new(&tree, FrameId(0), LimbKind::RightArm, IkSettings::default(), None).err().unwrap();
+    let e = LimbIk::new(&tree, FrameId(0), dhm_core::Limb::RightArm, IkSettings::default(), None).err().unwrap();
     assert!(e.to_string().contains("expected length 7"), "{e}");
-    let e = LimbIk::new(&l.model, l.tip, LimbKind::RightArm, IkSettings { damping: -1.0, ..IkSettings::default() }, None).err().unwrap();
+    let e = LimbIk::new(&l.model, l.tip, dhm_core::Limb::RightArm, IkSettings { damping: -1.0, ..IkSettings::default() }, None).err().unwrap();
     assert!(e.to_string().contains("damping must be"), "{e}");
     // A slightly non-unit quaternion within tolerance is accepted.
     let ok = IkTarget { orientation: good.orientation * (1.0 + 1e-8), ..good };
@@ -578,19 +576,14 @@ fn v7(a: [Real; 7]) -> Vec7 {
 
 #[test]
 fn human_limbs_reach_random_targets() {
-    use dhm_core::anthropometry::{HumanModel, Limb};
+    use dhm_core::anthropometry::HumanModel;
     let human = HumanModel::builtin_male().unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(34);
     for chain in human.limbs() {
         let sub = human.model.subtree(chain.root_body).unwrap();
         let tip_name = &human.model.frames()[chain.tip_frame.0].name;
         let tip = sub.model.frame_id(tip_name).unwrap();
-        let kind = match chain.limb {
-            Limb::RightArm => LimbKind::RightArm,
-            Limb::LeftArm => LimbKind::LeftArm,
-            Limb::RightLeg => LimbKind::RightLeg,
-            Limb::LeftLeg => LimbKind::LeftLeg,
-        };
+        let kind = chain.limb;
         let torso = kind.is_arm().then(|| TorsoPrism::default_for(kind));
         let mut ik = LimbIk::new(&sub.model, tip, kind, IkSettings::default(), torso).unwrap();
         let (n, mut converged) = (30, 0);
@@ -615,7 +608,7 @@ fn pose_has_priority_over_a_posture_that_presses_against_a_constraint() {
     // stick, must still end Converged, with the pose within tolerance and the forearm outside
     // the prism; most end pressed onto the prism's margin, so the posture row did act.
     let l = &limbs()[0];
-    let torso = TorsoPrism::default_for(LimbKind::RightArm);
+    let torso = TorsoPrism::default_for(dhm_core::Limb::RightArm);
     let s = IkSettings::default();
     let mut ik = solver(l, s.clone(), Some(torso));
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);

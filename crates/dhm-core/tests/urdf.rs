@@ -50,8 +50,8 @@ fn human_round_trip() {
     // Same dynamics.
     let base = BaseMotion::fixed(Vec3::new(0.0, 0.0, -9.81));
     let z = DVec::zeros(34);
-    let t1 = rnea(&h.model, &mut h.model.make_data(), &base, &h.q_seated, &z, &z, None).expect("rnea").clone();
-    let t2 = rnea(&imp.model, &mut imp.model.make_data(), &base, &h.q_seated, &z, &z, None).expect("rnea").clone();
+    let t1 = rnea(&h.model, &mut h.model.make_data(), &base, &h.q_rest, &z, &z, None).expect("rnea").clone();
+    let t2 = rnea(&imp.model, &mut imp.model.make_data(), &base, &h.q_rest, &z, &z, None).expect("rnea").clone();
     assert!((t1 - t2).amax() < 1e-10);
     // Asymmetric limits are in the extension; effort is the larger magnitude.
     assert!(text.contains("<limit lower=\"0\" upper=\"2.2689280275926285\" effort=\"224\""), "knee limit line");

@@ -90,3 +90,19 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     }
     Ok(&data.ddq)
 }
+
+/// The wrench the base exerts on the tree, base frame, about the base origin [N·m, N], from the
+/// quantities of the last [`aba`] call on `data`: for each root body i (parent: the base), the
+/// force its joint transmits, `fᵢ = IAᵢ aᵢ + pAᵢ` (RBDA §7.3), moved to the base. With gravity
+/// folded into the base acceleration it is the whole support: the body's weight, its inertial
+/// load and the external wrenches it passes on. The body exerts the opposite on the base.
+pub fn base_wrench(model: &Model, data: &Data) -> Force {
+    let mut w = Force::zero();
+    for (i, b) in model.bodies().iter().enumerate() {
+        if b.parent.is_none() {
+            let f = Force::from_vec6(&(data.ia[i] * data.a[i].to_vec6() + data.pa[i].to_vec6()));
+            w += data.parent_from_body[i].act_force(&f);
+        }
+    }
+    w
+}

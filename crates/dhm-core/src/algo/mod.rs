@@ -18,7 +18,7 @@ pub mod jacobian;
 pub mod kinematics;
 pub mod rnea;
 
-pub use aba::aba;
+pub use aba::{aba, base_wrench};
 pub use crba::{crba, nonlinear_effects};
 pub use energy::{center_of_mass, kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, ReferenceFrame};

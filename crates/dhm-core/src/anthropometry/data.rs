@@ -149,12 +149,41 @@ pub struct PostureData {
     pub q_deg: BTreeMap<String, Real>,
 }
 
-/// `[posture]`: named postures.
+/// `[posture]`: named postures (`[posture.seated]`, `[posture.standing]`, …) and the one the
+/// human holds and resets to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Postures {
+    /// The rest posture's name (default `"seated"`): torso and neck hold it, the limbs' IK
+    /// posture rows start from it, and a reset returns to it.
+    #[serde(default = "default_rest_posture")]
+    pub rest: String,
+    /// The postures by name.
+    #[serde(flatten)]
+    pub named: BTreeMap<String, PostureData>,
+}
+
+fn default_rest_posture() -> String {
+    "seated".into()
+}
+
+/// `[torso_prism]`: the torso as a box for the arms' collision avoidance
+/// ([`crate::ik::TorsoPrism`]), for the file's subject; scaled with stature. Centred between the
+/// shoulder joint centres (their distance is measured on the built model).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Postures {
-    /// The seated reference posture (`[posture.seated]`).
-    pub seated: PostureData,
+pub struct TorsoPrismData {
+    /// Where the dimensions come from.
+    pub source: String,
+    /// Breadth of the torso \[mm\].
+    pub chest_breadth_mm: Real,
+    /// Depth of the torso \[mm\].
+    pub chest_depth_mm: Real,
+    /// From the top (`top_mm` above the shoulder centres) down to the bottom of the trunk \[mm\].
+    pub height_mm: Real,
+    /// Top of the box above the shoulder centres \[mm\].
+    pub top_mm: Real,
+    /// The box centre's forward offset from the shoulder centres \[mm\].
+    pub depth_offset_mm: Real,
 }
 
 /// A whole body data file.
@@ -182,6 +211,9 @@ pub struct BodyData {
     pub joints: BTreeMap<String, JointData>,
     /// Reference postures.
     pub posture: Postures,
+    /// The torso prism of the arms' collision avoidance (none: the arms' IK has no torso).
+    #[serde(default)]
+    pub torso_prism: Option<TorsoPrismData>,
     /// Inverse-kinematics parameters, reserved for `dhm_core::ik` (kept as a raw table until
     /// that module defines them; default empty).
     #[serde(default)]
@@ -317,12 +349,30 @@ impl BodyData {
                 positive(&format!("joints.{name}.velocity_rad_s"), v.value)?;
             }
         }
-        for (dof, &deg) in &self.posture.seated.q_deg {
-            if !deg.is_finite() {
-                return Err(invalid(format!("posture.seated.q_deg.{dof}"), format!("must be finite, got {deg}")));
+        if !self.posture.named.contains_key(&self.posture.rest) {
+            return Err(ModelError::UnknownName {
+                kind: "posture",
+                name: format!("{} (posture.rest; the file has [posture.<name>] tables {:?})", self.posture.rest, self.posture.named.keys().collect::<Vec<_>>()),
+            });
+        }
+        for (name, p) in &self.posture.named {
+            for (dof, &deg) in &p.q_deg {
+                if !deg.is_finite() {
+                    return Err(invalid(format!("posture.{name}.q_deg.{dof}"), format!("must be finite, got {deg}")));
+                }
+                if !is_dof_name(dof) {
+                    return Err(ModelError::UnknownName { kind: "joint", name: format!("{dof} (in [posture.{name}] q_deg)") });
+                }
             }
-            if !is_dof_name(dof) {
-                return Err(ModelError::UnknownName { kind: "joint", name: format!("{dof} (in [posture.seated] q_deg)") });
+        }
+        if let Some(t) = &self.torso_prism {
+            for (k, v) in [("chest_breadth_mm", t.chest_breadth_mm), ("chest_depth_mm", t.chest_depth_mm), ("height_mm", t.height_mm)] {
+                positive(&format!("torso_prism.{k}"), v)?;
+            }
+            for (k, v) in [("top_mm", t.top_mm), ("depth_offset_mm", t.depth_offset_mm)] {
+                if !v.is_finite() {
+                    return Err(invalid(format!("torso_prism.{k}"), format!("must be finite, got {v}")));
+                }
             }
         }
         Ok(())

@@ -109,14 +109,14 @@
 //!
 //! The base frame of the model is the seat: origin on the seat plane below MIDH, axes parallel
 //! to the pelvis. At q = 0 the legs hang through the seat plane (the standing posture is only
-//! the kinematic reference); the seated posture [`HumanModel::q_seated`] has hips and knees
+//! the kinematic reference); the seated posture (`[posture.seated]`, the built-in rest posture [`HumanModel::q_rest`]) has hips and knees
 //! at 90°.
 
 mod data;
 
 pub use data::{
     is_dof_name, BodyData, DeLevaReference, DinData, GeometryData, JointData, PostureData, Postures, Range, SegmentData, Sex, Sourced, SubjectData,
-    BUILTIN_MALE_TOML, JOINT_NAMES, SEGMENT_NAMES,
+    TorsoPrismData, BUILTIN_MALE_TOML, JOINT_NAMES, SEGMENT_NAMES,
 };
 
 use crate::error::ModelError;
@@ -184,6 +184,13 @@ impl Limb {
     pub fn is_arm(self) -> bool {
         matches!(self, Limb::RightArm | Limb::LeftArm)
     }
+    /// +1 for the right side, −1 for the left (the mirroring of axes and of the natural posture).
+    pub fn side_sign(self) -> Real {
+        match self {
+            Limb::RightArm | Limb::RightLeg => 1.0,
+            Limb::LeftArm | Limb::LeftLeg => -1.0,
+        }
+    }
     /// Name of the limb's first (root) body: `r_shoulder_1`, `l_shoulder_1`, `r_hip_1`, `l_hip_1`.
     pub fn root_body_name(self) -> String {
         format!("{}{}", self.prefix(), if self.is_arm() { "shoulder_1" } else { "hip_1" })
@@ -218,6 +225,22 @@ pub struct LimbChain {
     pub dofs: [usize; 7],
 }
 
+/// The torso prism of the arms' collision avoidance for one subject \[m\] (see
+/// [`crate::ik::TorsoPrism::for_arm`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TorsoDims {
+    /// Breadth.
+    pub chest_breadth_m: Real,
+    /// Depth.
+    pub chest_depth_m: Real,
+    /// From the top down to the bottom of the trunk.
+    pub height_m: Real,
+    /// Top above the shoulder centres.
+    pub top_m: Real,
+    /// Centre's forward offset from the shoulder centres.
+    pub depth_offset_m: Real,
+}
+
 /// A massive segment of the built model, for reports.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SegmentInfo {
@@ -240,8 +263,16 @@ pub struct HumanModel {
     pub model: Model,
     /// The subject it was built for.
     pub subject: Subject,
-    /// The seated reference posture \[rad\], length 34 (from `[posture.seated]`).
-    pub q_seated: DVec,
+    /// The rest posture \[rad\], length 34: the data file's `posture.rest` (the built-in file's
+    /// `[posture.seated]`), or the one [`HumanModel::set_rest_posture`] chose.
+    pub q_rest: DVec,
+    /// The rest posture's name.
+    pub rest_posture: String,
+    /// Every posture of the data file by name \[rad\].
+    pub postures: std::collections::BTreeMap<String, DVec>,
+    /// The torso prism's dimensions for this subject (the data file's `[torso_prism]` scaled
+    /// with stature), if the file has one.
+    pub torso: Option<TorsoDims>,
     /// The seat-plane-to-hip-joint-centre height `h_seat` \[m\] (see the module doc).
     pub seat_to_hip_m: Real,
     limbs: [LimbChain; 4],
@@ -429,11 +460,26 @@ impl HumanModel {
         for sgi in &mut segments {
             sgi.body = model.body_id(&sgi.name)?;
         }
-        let mut q_seated = DVec::zeros(model.nv());
-        for (dof, deg) in &data.posture.seated.q_deg {
-            let i = model.dof_index(dof).map_err(|_| ModelError::UnknownName { kind: "joint", name: format!("{dof} (in [posture.seated] q_deg)") })?;
-            q_seated[i] = deg.to_radians();
+        let mut postures = std::collections::BTreeMap::new();
+        for (name, p) in &data.posture.named {
+            let mut q = DVec::zeros(model.nv());
+            for (dof, deg) in &p.q_deg {
+                let i = model.dof_index(dof).map_err(|_| ModelError::UnknownName { kind: "joint", name: format!("{dof} (in [posture.{name}] q_deg)") })?;
+                q[i] = deg.to_radians();
+            }
+            postures.insert(name.clone(), q);
         }
+        let rest_posture = data.posture.rest.clone();
+        let q_rest = postures.get(&rest_posture).cloned().ok_or_else(|| ModelError::UnknownName { kind: "posture", name: rest_posture.clone() })?;
+        // Scaled as the old built-in torso was: by stature over the file subject's.
+        let st = subject.stature_m / (data.subject.stature_mm / 1000.0);
+        let torso = data.torso_prism.as_ref().map(|t| TorsoDims {
+            chest_breadth_m: t.chest_breadth_mm / 1000.0 * st,
+            chest_depth_m: t.chest_depth_mm / 1000.0 * st,
+            height_m: t.height_mm / 1000.0 * st,
+            top_m: t.top_mm / 1000.0 * st,
+            depth_offset_m: t.depth_offset_mm / 1000.0 * st,
+        });
         let mut chains = Vec::with_capacity(4);
         for limb in Limb::ALL {
             let names = limb.dof_names();
@@ -450,13 +496,25 @@ impl HumanModel {
             });
         }
         let limbs: [LimbChain; 4] = chains.try_into().map_err(|_| ModelError::Invalid { what: "limbs".into(), why: "expected four limb chains".into() })?;
-        Ok(HumanModel { model, subject: *subject, q_seated, seat_to_hip_m: seat_to_hip, limbs, segments })
+        Ok(HumanModel { model, subject: *subject, q_rest, rest_posture, postures, torso, seat_to_hip_m: seat_to_hip, limbs, segments })
     }
 
     /// The built-in 50th-percentile male (1.75 m, 80 kg).
     pub fn builtin_male() -> Result<HumanModel, ModelError> {
         let d = BodyData::builtin_male()?;
         Self::build(&d, &Subject::default_for(&d))
+    }
+
+    /// Makes the named posture of the data file the rest posture (e.g. `"standing"` for a
+    /// host whose person stands).
+    pub fn set_rest_posture(&mut self, name: &str) -> Result<(), ModelError> {
+        let q = self.postures.get(name).ok_or_else(|| ModelError::UnknownName {
+            kind: "posture",
+            name: format!("{name} (the data file has {:?})", self.postures.keys().collect::<Vec<_>>()),
+        })?;
+        self.q_rest = q.clone();
+        self.rest_posture = name.into();
+        Ok(())
     }
 
     /// The four limb chains, in q order (right arm, left arm, right leg, left leg).

@@ -14,25 +14,19 @@
 //! joint only so far by co-contraction, and without a bound a persistent error (a saturated or
 //! deflected joint) makes K_a grow as `ε_track εᵀ / γ` without limit.
 
-use crate::math::Real;
-use nalgebra::{SMatrix, SVector};
-
-/// A 7-vector (one limb's joint space).
-pub type V7 = SVector<Real, 7>;
-/// A 7×7 matrix.
-pub type M7 = SMatrix<Real, 7, 7>;
+use crate::math::{Mat7, Real, Vec7};
 
 /// Torques and adaptation rates of one limb for one evaluation.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct AdaptiveTerms {
     /// τ_PD [N·m].
-    pub tau_pd: V7,
+    pub tau_pd: Vec7,
     /// τ_aPD [N·m].
-    pub tau_apd: V7,
+    pub tau_apd: Vec7,
     /// K̇_a [N·m/(rad·s)].
-    pub k_a_rate: M7,
+    pub k_a_rate: Mat7,
     /// Ḋ_a [N·m·s/(rad·s)].
-    pub d_a_rate: M7,
+    pub d_a_rate: Mat7,
     /// γ [see eq. 11].
     pub gamma: Real,
 }
@@ -41,13 +35,13 @@ pub struct AdaptiveTerms {
 #[derive(Clone, Copy, Debug)]
 pub struct LimbGains {
     /// Diagonal of K [N·m/rad].
-    pub k: V7,
+    pub k: Vec7,
     /// Diagonal of D [N·m·s/rad].
-    pub d: V7,
+    pub d: Vec7,
     /// Diagonal of Q_P.
-    pub q_p: V7,
+    pub q_p: Vec7,
     /// Diagonal of Q_D.
-    pub q_d: V7,
+    pub q_d: Vec7,
     /// κ \[s\].
     pub kappa: Real,
     /// a of eq. (11).
@@ -60,7 +54,7 @@ pub struct LimbGains {
 }
 
 /// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`.
-pub fn adaptive_terms(g: &LimbGains, e: &V7, ed: &V7, k_a: &M7, d_a: &M7) -> AdaptiveTerms {
+pub fn adaptive_terms(g: &LimbGains, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> AdaptiveTerms {
     let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
     let tau_apd = k_a * e + d_a * ed;
     let track = e + ed * g.kappa;
@@ -93,7 +87,7 @@ pub fn adaptive_terms(g: &LimbGains, e: &V7, ed: &V7, k_a: &M7, d_a: &M7) -> Ada
 /// persistent error makes K_a grow without bound (`ε_track εᵀ / γ` with γ → a/(1 + b‖ε‖)) and the
 /// limb cannot let go after the load is gone. Physiologically: stiffness beyond what the
 /// saturated muscles can deliver is not learnt.
-pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: &M7, d_a: &M7) {
+pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: &Mat7, d_a: &Mat7) {
     for c in 0..7 {
         terms.k_a_rate[(j, c)] = -g.q_p[j] * terms.gamma * k_a[(j, c)];
         terms.d_a_rate[(j, c)] = -g.q_d[j] * terms.gamma * d_a[(j, c)];
@@ -124,7 +118,7 @@ mod tests {
     use super::*;
 
     fn gains() -> LimbGains {
-        let k = V7::from_fn(|i, _| 10.0 + i as Real);
+        let k = Vec7::from_fn(|i, _| 10.0 + i as Real);
         let d = k * 0.2;
         LimbGains { k, d, q_p: k * 3.0, q_d: d * 3.0, kappa: 0.1, a: 0.01, b: 5.0, max_ratio: 1e9 }
     }
@@ -133,9 +127,9 @@ mod tests {
     fn learning_law_settles_at_the_outer_product_over_gamma() {
         // Constant errors: K_a → ε_track εᵀ / γ and D_a → ε_track ε̇ᵀ / γ (eqs. 9–11).
         let g = gains();
-        let e = V7::from_fn(|i, _| 0.01 * (i as Real - 3.0));
-        let ed = V7::from_fn(|i, _| 0.02 * (1.0 - i as Real * 0.3));
-        let (mut k_a, mut d_a) = (M7::zeros(), M7::zeros());
+        let e = Vec7::from_fn(|i, _| 0.01 * (i as Real - 3.0));
+        let ed = Vec7::from_fn(|i, _| 0.02 * (1.0 - i as Real * 0.3));
+        let (mut k_a, mut d_a) = (Mat7::zeros(), Mat7::zeros());
         for _ in 0..200_000 {
             let t = adaptive_terms(&g, &e, &ed, &k_a, &d_a);
             k_a += t.k_a_rate * 1e-3;
@@ -147,17 +141,17 @@ mod tests {
         assert!((k_a - k_ss).amax() < 1e-4 * k_ss.amax(), "{}", (k_a - k_ss).amax());
         assert!((d_a - d_ss).amax() < 1e-3 * d_ss.amax(), "{}", (d_a - d_ss).amax());
         // The learnt stiffness acts against the error (a positive-definite part along ε).
-        let t = adaptive_terms(&g, &e, &V7::zeros(), &k_a, &d_a);
+        let t = adaptive_terms(&g, &e, &Vec7::zeros(), &k_a, &d_a);
         assert!(e.dot(&t.tau_apd) > 0.0 && e.dot(&t.tau_pd) > 0.0);
     }
 
     #[test]
     fn adaptive_matrices_stop_at_their_bound() {
         let g = LimbGains { max_ratio: 2.0, ..gains() };
-        let e = V7::repeat(0.5);
-        let mut ka = M7::zeros();
+        let e = Vec7::repeat(0.5);
+        let mut ka = Mat7::zeros();
         for _ in 0..200_000 {
-            ka += adaptive_terms(&g, &e, &V7::zeros(), &ka, &M7::zeros()).k_a_rate * 1e-3;
+            ka += adaptive_terms(&g, &e, &Vec7::zeros(), &ka, &Mat7::zeros()).k_a_rate * 1e-3;
         }
         for r in 0..7 {
             for c in 0..7 {
@@ -170,11 +164,11 @@ mod tests {
     #[test]
     fn a_saturated_joint_only_forgets() {
         let g = gains();
-        let e = V7::repeat(0.1);
-        let ka = M7::repeat(2.0);
-        let mut t = adaptive_terms(&g, &e, &V7::zeros(), &ka, &M7::zeros());
+        let e = Vec7::repeat(0.1);
+        let ka = Mat7::repeat(2.0);
+        let mut t = adaptive_terms(&g, &e, &Vec7::zeros(), &ka, &Mat7::zeros());
         assert!(t.k_a_rate[(2, 0)] > 0.0, "learning while unsaturated");
-        freeze_learning(&mut t, 2, &g, &ka, &M7::zeros());
+        freeze_learning(&mut t, 2, &g, &ka, &Mat7::zeros());
         assert!(t.k_a_rate.row(2).iter().all(|&r| r < 0.0), "only forgetting on the saturated row");
         assert!(t.k_a_rate[(1, 0)] > 0.0, "other rows keep learning");
     }

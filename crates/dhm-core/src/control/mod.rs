@@ -6,5 +6,5 @@ pub mod adaptive;
 pub mod filter;
 pub mod params;
 
-pub use adaptive::{adaptive_terms, freeze_learning, limit_torque, AdaptiveTerms, LimbGains, M7, V7};
+pub use adaptive::{adaptive_terms, freeze_learning, limit_torque, AdaptiveTerms, LimbGains};
 pub use params::ControlParams;

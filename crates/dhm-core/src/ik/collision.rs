@@ -7,7 +7,7 @@
 //! and nothing allocated. The distance is signed (negative inside), which a penetration query
 //! would otherwise need separately, and its gradient gives the QP's linear constraint row.
 
-use super::LimbKind;
+use crate::anthropometry::Limb;
 use crate::math::{Real, Vec3};
 use serde::{Deserialize, Serialize};
 
@@ -29,11 +29,8 @@ impl TorsoPrism {
     /// - `depth_offset`: the torso centre's x relative to the shoulder centres \[m\].
     ///
     /// The box is centred between the shoulders (medially: +y for the right arm, −y for the left).
-    pub fn for_arm(kind: LimbKind, shoulder_distance: Real, chest_breadth: Real, chest_depth: Real, height: Real, top: Real, depth_offset: Real) -> Self {
-        let medial = match kind {
-            LimbKind::RightArm | LimbKind::RightLeg => 1.0,
-            LimbKind::LeftArm | LimbKind::LeftLeg => -1.0,
-        };
+    pub fn for_arm(kind: Limb, shoulder_distance: Real, chest_breadth: Real, chest_depth: Real, height: Real, top: Real, depth_offset: Real) -> Self {
+        let medial = kind.side_sign();
         Self {
             centre: Vec3::new(depth_offset, medial * shoulder_distance / 2.0, top - height / 2.0),
             half_extents: Vec3::new(chest_depth / 2.0, chest_breadth / 2.0, height / 2.0),
@@ -43,7 +40,7 @@ impl TorsoPrism {
     /// A 50th-percentile male torso (1.75 m): shoulder centres 0.38 m apart, chest 0.32 m broad
     /// and 0.22 m deep (centre 2 cm behind the shoulders), from 5 cm above the shoulder down
     /// 0.60 m.
-    pub fn default_for(kind: LimbKind) -> Self {
+    pub fn default_for(kind: Limb) -> Self {
         Self::for_arm(kind, 0.38, 0.32, 0.22, 0.60, 0.05, -0.02)
     }
 

@@ -54,6 +54,7 @@ pub use settings::{IkSettings, QpBackend};
 pub use stm::{StmAngles, StmVariant};
 
 use crate::algo::{forward_kinematics, frame_jacobian, ReferenceFrame};
+use crate::anthropometry::Limb;
 use crate::error::DimError;
 use crate::math::{DVec, Real, UnitQuat, Vec3};
 use crate::model::{BaseMotion, BodyId, Data, FrameId, JointKind, Model};
@@ -62,40 +63,14 @@ use nalgebra::{Quaternion, SMatrix, SVector};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
-/// Which limb a [`LimbIk`] solves (sets the natural posture and the mirroring).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
-pub enum LimbKind {
-    /// Right arm (shoulder 3, elbow, forearm, wrist 2).
-    RightArm,
-    /// Left arm.
-    LeftArm,
-    /// Right leg (hip 3, knee flexion, knee axial rotation, ankle 2).
-    RightLeg,
-    /// Left leg.
-    LeftLeg,
-}
-
-impl LimbKind {
-    /// True for the arms.
-    pub fn is_arm(self) -> bool {
-        matches!(self, Self::RightArm | Self::LeftArm)
-    }
-    /// +1 for the right side, −1 for the left.
-    pub fn side_sign(self) -> Real {
-        match self {
-            Self::RightArm | Self::RightLeg => 1.0,
-            Self::LeftArm | Self::LeftLeg => -1.0,
-        }
-    }
-    /// The joint axes of CONVENTIONS.md, in DOF order.
-    fn axes(self) -> [Vec3; 7] {
-        let (x, y, z) = (Vec3::x(), Vec3::y(), Vec3::z());
-        let right = if self.is_arm() { [-y, -x, z, -y, z, x, -y] } else { [-y, -x, z, y, z, -y, x] };
-        if self.side_sign() > 0.0 {
-            right
-        } else {
-            right.map(|a| Vec3::new(-a.x, a.y, -a.z))
-        }
+/// The joint axes of CONVENTIONS.md, in DOF order (sets the natural posture and the mirroring).
+fn limb_axes(limb: Limb) -> [Vec3; 7] {
+    let (x, y, z) = (Vec3::x(), Vec3::y(), Vec3::z());
+    let right = if limb.is_arm() { [-y, -x, z, -y, z, x, -y] } else { [-y, -x, z, y, z, -y, x] };
+    if limb.side_sign() > 0.0 {
+        right
+    } else {
+        right.map(|a| Vec3::new(-a.x, a.y, -a.z))
     }
 }
 
@@ -185,7 +160,7 @@ pub enum IkError {
     #[error("not a {kind:?} limb: {why}")]
     NotALimb {
         /// The kind asked for.
-        kind: LimbKind,
+        kind: Limb,
         /// What does not match.
         why: String,
     },
@@ -245,7 +220,7 @@ pub struct LimbIk {
     model: Model,
     data: Data,
     tip: FrameId,
-    kind: LimbKind,
+    kind: Limb,
     settings: IkSettings,
     torso: Option<TorsoPrism>,
     backend: Backend,
@@ -269,7 +244,7 @@ impl LimbIk {
     /// `tip`, axes as in CONVENTIONS.md for `kind`), e.g. `human.subtree(root)?.model`.
     /// `torso`: the collision prism in the limb base frame (arms only; ignored for legs).
     /// The initial q_ref is the reference posture q = 0 clamped into the limits.
-    pub fn new(limb_model: &Model, tip: FrameId, kind: LimbKind, settings: IkSettings, torso: Option<TorsoPrism>) -> Result<Self, IkError> {
+    pub fn new(limb_model: &Model, tip: FrameId, kind: Limb, settings: IkSettings, torso: Option<TorsoPrism>) -> Result<Self, IkError> {
         settings.validate()?;
         let not = |why: String| IkError::NotALimb { kind, why };
         if tip.0 >= limb_model.frames().len() {
@@ -279,7 +254,7 @@ impl LimbIk {
             return Err(IkError::Dim(DimError { what: "limb model DOF", expected: 7, got: limb_model.nv() }));
         }
         let tip_body = limb_model.frame(tip).body;
-        let expected = kind.axes();
+        let expected = limb_axes(kind);
         let mut dof_body = [BodyId(0); 7];
         let mut axes = [Vec3::zeros(); 7];
         let (mut q_min, mut q_max) = (Vec7::zeros(), Vec7::zeros());
@@ -363,7 +338,7 @@ impl LimbIk {
     }
 
     /// The limb kind.
-    pub fn kind(&self) -> LimbKind {
+    pub fn kind(&self) -> Limb {
         self.kind
     }
     /// The settings.

@@ -22,10 +22,7 @@ pub const N: usize = 7;
 /// Number of extra linear inequality rows (collision constraints) a backend supports.
 pub const MAX_ROWS: usize = 2;
 
-/// A 7-vector.
-pub type Vec7 = SVector<Real, N>;
-/// A 7×7 matrix.
-pub type Mat7 = SMatrix<Real, N, N>;
+pub use crate::math::{Mat7, Vec7};
 
 /// One linear inequality `aᵀ x ≤ b`. A row with `a = 0`, `b ≥ 0` is inactive.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -111,6 +111,13 @@ impl IkSettings {
         Ok(settings)
     }
 
+    /// From an already parsed `[ik]` table (an empty table gives the defaults).
+    pub fn from_table(t: &toml::Table) -> Result<Self, IkError> {
+        let settings: Self = toml::Value::Table(t.clone()).try_into().map_err(|e: toml::de::Error| IkError::Settings(e.to_string()))?;
+        settings.validate()?;
+        Ok(settings)
+    }
+
     /// Parses the `[ik]` table of a whole data file (other tables are ignored; a file without
     /// `[ik]` gives the defaults).
     pub fn from_data_file_str(s: &str) -> Result<Self, IkError> {

@@ -1,0 +1,133 @@
+//! ẋ = f(x, inputs) of the whole [`Human`]: the skeleton's kinematics, the external wrenches in
+//! body frames, the four limb controllers, the torso and neck posture control, the passive joint
+//! limits, forward dynamics (ABA) and the wrench the seat transmits.
+
+use super::limb::LimbEnv;
+use super::{ExternalWrench, Human, HumanError};
+use crate::algo;
+use crate::control::{filter, limit_torque};
+use crate::math::{DVec, Vec3};
+use crate::model::BaseMotion;
+use crate::spatial::{Force, Motion, SpatialTransform};
+
+/// The inputs of one step as the derivative uses them, held over the step.
+pub(super) struct StageInputs<'a> {
+    /// The seat's motion (identity pose, gravity folded in).
+    pub seat: BaseMotion,
+    pub wrenches: &'a [ExternalWrench],
+    pub sensed: &'a [Option<Force>; 4],
+}
+
+fn dim(e: crate::DimError) -> HumanError {
+    HumanError::Dim { what: e.what, expected: e.expected, got: e.got }
+}
+
+impl Human {
+    /// ẋ = f(x, inputs); returns the wrench the body exerts on the seat (seat axes, about the
+    /// seat origin). With `capture`, fills the outputs.
+    pub(super) fn derivative(&mut self, x: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, capture: bool) -> Result<Force, HumanError> {
+        let nv = self.layout.nv;
+        let (mut q, mut v) = (std::mem::take(&mut self.q_s), std::mem::take(&mut self.v_s));
+        q.copy_from(&x.rows(0, nv));
+        v.copy_from(&x.rows(nv, nv));
+        let r = self.derivative_at(x, &q, &v, xd, inp, capture);
+        self.q_s = q;
+        self.v_s = v;
+        r
+    }
+
+    /// [`Self::derivative`] with q and v already unpacked from x.
+    fn derivative_at(&mut self, x: &DVec, q: &DVec, v: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, capture: bool) -> Result<Force, HumanError> {
+        let model = &self.hm.model;
+        let nv = self.layout.nv;
+        let t_r = self.params.reaction_time_s;
+        // Kinematics in the seat frame; torso joint accelerations left out (module doc).
+        algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
+        // External wrenches into body frames.
+        for f in self.fext_full.iter_mut() {
+            *f = Force::zero();
+        }
+        for w in inp.wrenches {
+            let fr = model.frame(w.frame);
+            let seat_from_frame_origin = SpatialTransform::from_translation((self.data.world_from_body[fr.body.0] * fr.body_from_frame).translation);
+            let w_seat = seat_from_frame_origin.act_force(&w.wrench);
+            self.fext_full[fr.body.0] += self.data.world_from_body[fr.body.0].inv_act_force(&w_seat);
+        }
+        xd.rows_mut(0, nv).copy_from(v);
+        self.q_ref_full.copy_from(&self.state.q_ik);
+        for (k, l) in self.limbs.iter_mut().enumerate() {
+            let env = LimbEnv {
+                seat: &inp.seat,
+                data: &self.data,
+                fext: &self.fext_full,
+                sensed: inp.sensed[k],
+                q_ik: &self.state.q_ik,
+                q,
+                v,
+                t_r,
+                w_r: self.params.reference_filter_rad_s,
+            };
+            l.derivative(&env, x, xd, &mut self.tau, capture.then_some((&mut self.out, k)))?;
+        }
+        // Torso and neck: PD to the rest posture + gravity feed-forward in the filtered seat motion.
+        let so = self.layout.seat;
+        let u_tw = inp.seat.velocity.to_vec6();
+        let u_acc = inp.seat.acceleration.to_vec6();
+        let mut y = [0.0; 12];
+        for i in 0..6 {
+            xd[so + i] = filter::pt1_rate(x[so + i], u_tw[i], t_r);
+            xd[so + 6 + i] = filter::pt1_rate(x[so + 6 + i], u_acc[i], t_r);
+            y[i] = filter::pt1_output(x[so + i], u_tw[i], t_r);
+            y[6 + i] = filter::pt1_output(x[so + 6 + i], u_acc[i], t_r);
+        }
+        let seat_f = BaseMotion {
+            velocity: Motion::new(Vec3::new(y[0], y[1], y[2]), Vec3::new(y[3], y[4], y[5])),
+            acceleration: Motion::new(Vec3::new(y[6], y[7], y[8]), Vec3::new(y[9], y[10], y[11])),
+            ..inp.seat
+        };
+        let g_ff = algo::rnea(model, &mut self.data, &seat_f, &self.q_ref_full, &self.zeros, &self.zeros, None).map_err(dim)?;
+        for (k, &d) in self.posture_dofs.iter().enumerate() {
+            let e = self.q_ref_full[d] - q[d];
+            let ed = -v[d];
+            let pd = self.posture_k[k] * e + self.posture_d[k] * ed;
+            let raw = g_ff[d] + pd;
+            let (t, util) = limit_torque(raw, self.tau_lo[d], self.tau_hi[d]);
+            self.tau[d] = t;
+            if capture {
+                self.out.tau_ff[d] = g_ff[d];
+                self.out.tau_pd[d] = pd;
+                self.out.tau_apd[d] = 0.0;
+                self.out.utilisation[d] = util;
+            }
+        }
+        // Passive joint limits (not subject to the muscle torque limits), then forward dynamics.
+        for d in 0..nv {
+            let over = if q[d] > self.q_max[d] {
+                q[d] - self.q_max[d]
+            } else if q[d] < self.q_min[d] {
+                q[d] - self.q_min[d]
+            } else {
+                0.0
+            };
+            let passive = if over != 0.0 { -self.passive_k[d] * over - self.passive_d[d] * v[d] } else { 0.0 };
+            self.tau_total[d] = self.tau[d] + passive;
+            if capture {
+                self.out.tau_passive[d] = passive;
+            }
+        }
+        let ddq = algo::aba(model, &mut self.data, &inp.seat, q, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
+        xd.rows_mut(nv, nv).copy_from(ddq);
+        if capture {
+            let out = &mut self.out;
+            out.t = self.state.t;
+            out.q.copy_from(q);
+            out.v.copy_from(v);
+            out.q_ref.copy_from(&self.q_ref_full);
+            out.deflection.copy_from(q);
+            out.deflection -= &self.q_ref_full;
+            out.tau.copy_from(&self.tau);
+            out.ddq.copy_from(ddq);
+        }
+        Ok(-algo::base_wrench(model, &self.data))
+    }
+}

@@ -1,0 +1,257 @@
+//! The controller of one 7-DOF limb (paper Fig. 3, eqs. (6)–(11)): its IK, the PT1 filters of
+//! its base motion and tip wrench, the reference filter, the inverse-dynamics feed-forward on
+//! the limb's own model, the PD and adaptive PD terms, and the torque limits.
+
+use super::layout::LimbBlock;
+use super::outputs::HumanOutputs;
+use super::HumanError;
+use crate::algo;
+use crate::anthropometry::LimbChain;
+use crate::control::{adaptive_terms, filter, freeze_learning, limit_torque, LimbGains};
+use crate::ik::{IkError, IkResult, IkTarget, LimbIk};
+use crate::math::{DVec, Mat7, Real, Vec3, Vec7};
+use crate::model::{BaseMotion, BodyId, Data, SubModel};
+use crate::spatial::{Force, Motion, SpatialTransform};
+use nalgebra::Vector4;
+
+/// One limb's controller and its workspace.
+pub(super) struct LimbCtl {
+    pub chain: LimbChain,
+    /// The limb alone, its shoulder or hip joint frame as a moving base.
+    pub sub: SubModel,
+    sub_data: Data,
+    tip_body_sub: BodyId,
+    tip_in_body: SpatialTransform,
+    tip_body_full: BodyId,
+    pub ik: LimbIk,
+    pub gains: LimbGains,
+    tau_lo: Vec7,
+    tau_hi: Vec7,
+    pub block: LimbBlock,
+    q7: DVec,
+    v7: DVec,
+    a7: DVec,
+    fext: Vec<Force>,
+}
+
+/// What one limb's derivative reads of the whole body.
+pub(super) struct LimbEnv<'a> {
+    /// The seat's motion (gravity folded in).
+    pub seat: &'a BaseMotion,
+    /// The whole skeleton's forward kinematics up to accelerations at this stage.
+    pub data: &'a Data,
+    /// External wrenches per body of the whole skeleton, body frames.
+    pub fext: &'a [Force],
+    /// The wrench sensed at the tip (seat axes), if the host gives it.
+    pub sensed: Option<Force>,
+    /// The IK solutions held (full q layout).
+    pub q_ik: &'a DVec,
+    /// Joint angles of the whole skeleton at this stage.
+    pub q: &'a DVec,
+    /// Joint rates of the whole skeleton at this stage.
+    pub v: &'a DVec,
+    /// Reaction time T_r \[s\].
+    pub t_r: Real,
+    /// Reference filter frequency \[rad/s\].
+    pub w_r: Real,
+}
+
+impl LimbCtl {
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        chain: LimbChain,
+        sub: SubModel,
+        tip_body_full: BodyId,
+        tip_in_body: SpatialTransform,
+        tip_body_sub: BodyId,
+        ik: LimbIk,
+        gains: LimbGains,
+        tau: (Vec7, Vec7),
+        block: LimbBlock,
+    ) -> Self {
+        let sub_data = sub.model.make_data();
+        let nb = sub.model.num_bodies();
+        Self {
+            chain,
+            sub,
+            sub_data,
+            tip_body_sub,
+            tip_in_body,
+            tip_body_full,
+            ik,
+            gains,
+            tau_lo: tau.0,
+            tau_hi: tau.1,
+            block,
+            q7: DVec::zeros(7),
+            v7: DVec::zeros(7),
+            a7: DVec::zeros(7),
+            fext: vec![Force::zero(); nb],
+        }
+    }
+
+    /// Solves the IK for `seat_from_target`, warm-started from the held solution, and writes
+    /// the solution into `q_ik`. `data` holds the whole skeleton's poses at the current q.
+    /// `Ok(None)`: the QP solver did not finish; the limb keeps its last solution.
+    pub fn solve_ik(&mut self, data: &Data, seat_from_target: &SpatialTransform, q_ik: &mut DVec) -> Result<Option<IkResult>, IkError> {
+        let seat_from_base = match self.sub.base_parent {
+            Some(p) => data.world_from_body[p.0] * self.sub.parent_from_base,
+            None => self.sub.parent_from_base,
+        };
+        let base_from_target = seat_from_base.inverse() * *seat_from_target;
+        let q7: [Real; 7] = std::array::from_fn(|j| q_ik[self.chain.dofs[j]]);
+        let r = match self.ik.solve(&IkTarget::from_transform(&base_from_target), Some(&q7)) {
+            Ok(r) => r,
+            // A QP solver that does not finish is a numerical outcome, not bad input.
+            Err(IkError::Qp(_)) => return Ok(None),
+            Err(e) => return Err(e),
+        };
+        for j in 0..7 {
+            q_ik[self.chain.dofs[j]] = r.q[j];
+        }
+        Ok(Some(r))
+    }
+
+    /// The filter states at rest on the seat motion `seat` (the whole skeleton's kinematics in
+    /// `data`) with the reference filter at `q` and no tip wrench.
+    pub fn rest_state(&self, seat: &BaseMotion, data: &Data, q: &DVec, x: &mut DVec) {
+        let bm = self.sub.base_motion(seat, data);
+        let o = self.block.off;
+        x.fixed_rows_mut::<3>(o).copy_from(&bm.world_from_base.translation);
+        x.fixed_rows_mut::<4>(self.block.quat()).copy_from(&bm.world_from_base.quaternion().coords);
+        x.fixed_rows_mut::<6>(o + 7).copy_from(&bm.velocity.to_vec6());
+        x.fixed_rows_mut::<6>(o + 13).copy_from(&bm.acceleration.to_vec6());
+        for j in 0..7 {
+            x[self.block.r() + j] = q[self.chain.dofs[j]];
+        }
+    }
+
+    /// This limb's part of ẋ and of τ at x; with `out`, its outputs too.
+    pub fn derivative(
+        &mut self,
+        env: &LimbEnv<'_>,
+        x: &DVec,
+        xd: &mut DVec,
+        tau: &mut DVec,
+        out: Option<(&mut HumanOutputs, usize)>,
+    ) -> Result<(), HumanError> {
+        let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
+        let b = self.block;
+        // Measured inputs: limb base motion and the wrench at the tip point.
+        let bm = self.sub.base_motion(env.seat, env.data);
+        let world_from_tip_body = env.data.world_from_body[self.tip_body_full.0];
+        let tip_pose = world_from_tip_body * self.tip_in_body;
+        let wrench_body = env.fext[self.tip_body_full.0];
+        // The wrench on the tip body, moved to the tip point, in limb base axes.
+        let base_from_tipbody = bm.world_from_base.inverse() * world_from_tip_body;
+        let w_base = base_from_tipbody.act_force(&wrench_body);
+        let tip_in_base = base_from_tipbody.transform_point(&self.tip_in_body.translation);
+        let w_tip = SpatialTransform::from_translation(tip_in_base).inv_act_force(&w_base);
+        let w_sensed = match env.sensed {
+            Some(w) => Force::new(bm.world_from_base.rotation.tr_mul(&w.angular), bm.world_from_base.rotation.tr_mul(&w.linear)),
+            None => w_tip,
+        };
+        // PT1 filters.
+        let u_pos = bm.world_from_base.translation;
+        let u_quat = filter::same_hemisphere(&x.fixed_rows::<4>(b.quat()).into_owned(), &bm.world_from_base.quaternion().coords);
+        let u_tw = bm.velocity.to_vec6();
+        let u_acc = bm.acceleration.to_vec6();
+        let u_w = w_sensed.to_vec6();
+        let mut y = [0.0; LimbBlock::FILTERED];
+        let mut u = [0.0; LimbBlock::FILTERED];
+        u[0..3].copy_from_slice(u_pos.as_slice());
+        u[3..7].copy_from_slice(u_quat.as_slice());
+        u[7..13].copy_from_slice(u_tw.as_slice());
+        u[13..19].copy_from_slice(u_acc.as_slice());
+        u[19..25].copy_from_slice(u_w.as_slice());
+        for (i, xi) in b.filtered().enumerate() {
+            xd[xi] = filter::pt1_rate(x[xi], u[i], env.t_r);
+            y[i] = filter::pt1_output(x[xi], u[i], env.t_r);
+        }
+        let quat_f = filter::normalised(&Vector4::new(y[3], y[4], y[5], y[6]));
+        let pose_f = SpatialTransform::from_quaternion(&quat_f, Vec3::new(y[0], y[1], y[2]));
+        let tw_f = Motion::new(Vec3::new(y[7], y[8], y[9]), Vec3::new(y[10], y[11], y[12]));
+        let acc_f = Motion::new(Vec3::new(y[13], y[14], y[15]), Vec3::new(y[16], y[17], y[18]));
+        let w_f = Force::new(Vec3::new(y[19], y[20], y[21]), Vec3::new(y[22], y[23], y[24]));
+        let base_f = BaseMotion { world_from_base: pose_f, velocity: tw_f, acceleration: acc_f };
+        // Reference filter → q̇_ref, q̈_ref.
+        let mut qref = Vec7::zeros();
+        let mut qdref = Vec7::zeros();
+        let mut qddref = Vec7::zeros();
+        let mut qm = Vec7::zeros();
+        let mut vm = Vec7::zeros();
+        for j in 0..7 {
+            let d = self.chain.dofs[j];
+            let (r, rd) = (x[b.r() + j], x[b.rd() + j]);
+            let rdd = filter::reference_accel(r, rd, env.q_ik[d], env.w_r);
+            xd[b.r() + j] = rd;
+            xd[b.rd() + j] = rdd;
+            qref[j] = env.q_ik[d];
+            qdref[j] = rd;
+            qddref[j] = rdd;
+            qm[j] = env.q[d];
+            vm[j] = env.v[d];
+        }
+        // Inverse-dynamics feed-forward on the limb's own model.
+        for j in 0..7 {
+            self.q7[j] = qref[j];
+            self.v7[j] = qdref[j];
+            self.a7[j] = qddref[j];
+        }
+        algo::forward_kinematics(&self.sub.model, &mut self.sub_data, &BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f }, &self.q7)
+            .map_err(dim)?;
+        let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
+        let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
+        let w_about_base = SpatialTransform::from_translation(tip_ref).act_force(&w_f);
+        for f in self.fext.iter_mut() {
+            *f = Force::zero();
+        }
+        self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
+        let tau_i = algo::rnea(&self.sub.model, &mut self.sub_data, &base_f, &self.q7, &self.v7, &self.a7, Some(&self.fext)).map_err(dim)?;
+        let tau_i = Vec7::from_fn(|j, _| tau_i[j]);
+        // PD and adaptive PD.
+        let e = qref - qm;
+        let ed = qdref - vm;
+        let k_a = Mat7::from_row_slice(x.rows(b.k_a(), 49).as_slice());
+        let d_a = Mat7::from_row_slice(x.rows(b.d_a(), 49).as_slice());
+        let mut terms = adaptive_terms(&self.gains, &e, &ed, &k_a, &d_a);
+        let mut util = [0.0; 7];
+        for j in 0..7 {
+            let raw = tau_i[j] + terms.tau_pd[j] + terms.tau_apd[j];
+            let (t, u) = limit_torque(raw, self.tau_lo[j], self.tau_hi[j]);
+            if t != raw {
+                freeze_learning(&mut terms, j, &self.gains, &k_a, &d_a);
+            }
+            tau[self.chain.dofs[j]] = t;
+            util[j] = u;
+        }
+        for r in 0..7 {
+            for c in 0..7 {
+                xd[b.k_a() + 7 * r + c] = terms.k_a_rate[(r, c)];
+                xd[b.d_a() + 7 * r + c] = terms.d_a_rate[(r, c)];
+            }
+        }
+        if let Some((out, k)) = out {
+            for j in 0..7 {
+                let d = self.chain.dofs[j];
+                out.tau_ff[d] = tau_i[j];
+                out.tau_pd[d] = terms.tau_pd[j];
+                out.tau_apd[d] = terms.tau_apd[j];
+                out.utilisation[d] = util[j];
+            }
+            let lo = &mut out.limbs[k];
+            lo.k_a = k_a;
+            lo.d_a = d_a;
+            lo.gamma = terms.gamma;
+            lo.base_pose = bm.world_from_base;
+            lo.base_pose_filtered = pose_f;
+            lo.base_velocity_filtered = tw_f;
+            lo.base_acceleration_filtered = acc_f;
+            lo.base_acceleration = bm.acceleration;
+            lo.tip_wrench = w_tip;
+            lo.tip_wrench_filtered = w_f;
+            lo.tip_pose = tip_pose;
+        }
+        Ok(())
+    }
+}
