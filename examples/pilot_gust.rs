@@ -15,9 +15,9 @@
 //! its end, and the peak utilisation within the gust itself (`out/pilot_gust/gust_sweep.csv`,
 //! `gust_sweep.png`): where the paper's strength finding appears.
 
-use dhm::coupled::{run_condition, write_condition_outputs, ConditionRun, Peak};
 use dhm::record::{paper_figures, plot_panels, FigureSpec, PanelSpec, Recorder, SeriesSpec};
 use dhm::scenario::Scenario;
+use dhm::study::{run_condition, write_condition_outputs, ConditionRun, Peak};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;

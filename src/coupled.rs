@@ -1,5 +1,8 @@
 //! The pilot in the loop: the human, the stick, the grip, the roll controller and the aircraft
 //! advanced together with one fixed step (paper III-B, `DESIGN.md` "The pilot in the loop").
+//! The aircraft with its stick is one [`Host`] of the generic [`crate::coupling`]
+//! ([`AircraftHost`]); this module adds what is the study's own: the cognitive roll controller,
+//! the seat back and harness, the settling, the recorded channels and the 3D scene.
 //!
 //! # One step `[t, t + dt]` (the seven points of the design)
 //! 1. gust: [`aircraft::Wind::advance`] (freezes the body-frame gust direction at its onset);
@@ -8,14 +11,16 @@
 //! 3. stick kinematics: the grip frame of the stick at the reference angles, in the pelvis
 //!    frame, is the right hand's IK target ([`CockpitLayout::pelvis_from_stick_grip`]); left hand
 //!    and feet hold their rest targets (the cockpit's rest poses);
-//! 4. the human: [`Human::step`] with the seat's motion, the grip wrench on `r_grip` and
-//!    the seat back's or harness's force on the thorax ([`Restraint`], from the state at the
-//!    start of the step); the arm's feed-forward senses the whole grip wrench or, with
-//!    [`FeedForwardWrench::StickLoad`], only its load part ([`crate::cockpit::Stick::load_force`]);
-//! 5. grip: the spring-damper wrench ([`Grip`]) between the hand's `r_grip` frame and the stick
-//!    grip, from the states at the start of the step, acts on the hand (4) and, equal and
-//!    opposite, on the stick (6); it is held over the step (an explicit, Jacobi-type coupling;
-//!    with `|λ| dt ≈ 0.2` of the default grip at 1 ms it is stable, see [`crate::cockpit::grip`]);
+//! 4. the human ([`Coupling::step`]): the seat's motion from the aircraft at the start of the
+//!    step, the grip wrench on `r_grip` and the seat back's or harness's force on the thorax
+//!    ([`Restraint`], from the state at the start of the step); the arm's feed-forward senses
+//!    the whole grip wrench or, with [`FeedForwardWrench::StickLoad`], only its load part
+//!    ([`crate::cockpit::Stick::load_force`], through [`Host::sensed_load`]);
+//! 5. grip: the spring-damper wrench ([`crate::cockpit::Grip`]) between the hand's grasp frame
+//!    and the stick grip, from the states at the start of the step, acts on the hand (4) and,
+//!    equal and opposite, on the stick (6); it is held over the step (an explicit, Jacobi-type
+//!    coupling; with `|λ| dt ≈ 0.2` of the default grip at 1 ms it is stable, see
+//!    [`crate::cockpit::grip`]);
 //! 6. stick: RK4 with the grip wrench, the hinge moments through `n_G` (eqs. 14c, d) and the
 //!    specific force at the pivot held; the surface angles follow the new stick angles
 //!    (eqs. 14a, b), clamped to the airframe's surface limits;
@@ -23,16 +28,16 @@
 //!
 //! # Frames
 //! * The human's base frame is the **pelvis** (x fwd, y left, z up; rigidly attached to the
-//!   seat: [`CockpitLayout::seat_from_pelvis`]). Targets, wrenches and the base motion are given
-//!   to the human in pelvis axes.
+//!   seat: [`CockpitLayout::seat_from_pelvis`]). Targets, wrenches and the seat's motion are
+//!   given to the human in pelvis axes.
 //! * The seat's motion is the aircraft's at the pelvis origin ([`aircraft::Aircraft::seat_motion`],
-//!   FRD) re-expressed in pelvis axes ([`CockpitLayout::seat_motion_in_pelvis`]). The base twist
-//!   is passed with a zero linear velocity: the human is described in a frame that translates
-//!   with the pelvis origin, in which only the origin's proper acceleration (the specific force),
-//!   ω and ω̇ enter the dynamics; the 67 m/s of flight would only add a large `ω × v` term that
-//!   the human's PT1 filters would then split inconsistently.
+//!   FRD) re-expressed in pelvis axes ([`CockpitLayout::seat_motion_in_pelvis`]) as a
+//!   [`SeatMotion`]: ω, ω̇ and the specific force; the 67 m/s of flight do not enter.
 //! * The grip wrench is formed in the pelvis frame (both frames' poses and velocities relative to
 //!   the aircraft) and rotated to seat axes for the stick.
+//! * The seat reaction is not applied to the aircraft: Airplane A's mass and inertia include
+//!   the pilot as a rigid load (as in the paper), and the stick is the pilot's only way to act
+//!   on the aircraft.
 //!
 //! # Start
 //! [`CoupledSim::new`] trims the aircraft (straight and level), sets the stick's zero at the
@@ -43,9 +48,10 @@
 //! reference (tests/pilot_gust.rs).
 
 use crate::cockpit::{CockpitError, CockpitLayout, FrameMotion, Grip, GripWrench, Restraint, Stick, StickInputs, StickState, StickTrim};
+use crate::coupling::{frame_motion, Coupling, GripLink, Host};
 use crate::frames;
 use crate::pilot::{RollController, StickReference};
-use crate::record::{FrameDef, Primitive, RecordError, Recorder, Shape};
+use crate::record::{FrameDef, Primitive, RecordError, Shape};
 use crate::scenario::{Condition, FeedForwardWrench, Integrator as ScenarioIntegrator, Scenario, ScenarioError};
 use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Trim, Wind};
 use dhm_core::algo;
@@ -53,7 +59,7 @@ use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
 use dhm_core::ik::IkStatus;
 use dhm_core::math::{first_out_of_range, Bound};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError, SeatMotion, StepInputs};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, HumanOutputs, IkSettings, ModelError, SeatMotion, StepInputs};
 use nalgebra::{Isometry3, Translation3, Vector3};
 
 /// Errors of the coupled simulation.
@@ -146,8 +152,24 @@ pub struct Sample {
     pub gust_mps: f64,
 }
 
-/// The coupled pilot–stick–aircraft system of one condition.
-pub struct CoupledSim {
+/// What the aircraft knows at the start of a step: the seat's motion and what the stick and
+/// the recording need of the same aircraft derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct StepStart {
+    /// The seat's motion at the pelvis, pelvis axes.
+    seat: SeatMotion,
+    /// Specific force at the stick pivot, seat axes (m/s²).
+    specific_force_at_pivot: Vector3<f64>,
+    /// Load factor at the cg (g).
+    load_factor: f64,
+    air: AirData,
+    controls: Controls,
+    hinge: HingeMoments,
+}
+
+/// The aircraft with its centre stick as the human's [`Host`]: one handle (0, the stick grip),
+/// the seat at the pelvis. The human's base frame is the pelvis.
+pub struct AircraftHost {
     /// The aircraft model.
     pub aircraft: Aircraft,
     /// The trim it starts from.
@@ -162,27 +184,124 @@ pub struct CoupledSim {
     pub stick: Stick,
     /// The stick's state.
     pub stick_state: StickState,
-    /// The hand–stick grip.
-    pub grip: Grip,
+    /// What the pilot's arm feeds forward of the grip wrench.
+    pub feedforward_wrench: FeedForwardWrench,
+    start: Option<StepStart>,
+    /// This step's grip wrench, cockpit seat axes.
+    grip: GripWrench,
+}
+
+impl AircraftHost {
+    /// The controls the stick currently commands (clamped to the surface limits).
+    pub fn controls(&self) -> Controls {
+        self.stick.controls(&self.stick_state, &self.trim.controls).clamped(&self.aircraft.airframe.limits)
+    }
+
+    /// Evaluates the aircraft at the start of a step (the seat's motion for the human, the
+    /// specific force at the stick pivot, the hinge moments, air data).
+    fn begin_step(&mut self) -> Result<StepStart, CoupledError> {
+        let controls = self.controls();
+        let d = self.aircraft.derivatives(self.state.time_s, &self.state, &controls, &self.wind)?;
+        let at_pelvis = self.aircraft.seat_motion(&self.state, &d, &self.layout.pelvis_origin_in_body());
+        let pm = self.layout.seat_motion_in_pelvis(&at_pelvis);
+        let seat = SeatMotion { angular_velocity: pm.omega, angular_acceleration: pm.omega_dot, specific_force: pm.specific_force };
+        let pivot_body = (self.layout.body_from_seat() * nalgebra::Point3::from(self.stick.params.pivot_in_seat)).coords;
+        let at_pivot = self.aircraft.seat_motion(&self.state, &d, &pivot_body);
+        let at_cg = self.aircraft.seat_motion(&self.state, &d, &Vector3::zeros());
+        let load_factor = -at_cg.specific_force_body.z / self.aircraft.gravity_mps2;
+        let air = match d.air {
+            Some(a) => a,
+            None => self.aircraft.air_data(self.state.time_s, &self.state, &self.wind)?,
+        };
+        let hinge = self.aircraft.hinge_moments(&self.state, &controls, &self.wind)?;
+        let start = StepStart { seat, specific_force_at_pivot: frames::body_to_human(&at_pivot.specific_force_body), load_factor, air, controls, hinge };
+        self.start = Some(start);
+        Ok(start)
+    }
+
+    /// The stick's RK4 step with this step's grip wrench, hinge moments and pivot acceleration.
+    fn advance_stick(&mut self, dt: f64, t: f64, start: &StepStart) -> Result<(), CoupledError> {
+        let u = StickInputs {
+            grip_force_in_seat: self.grip.force_on_stick,
+            grip_torque_in_seat: self.grip.torque_on_stick,
+            hinge: start.hinge,
+            specific_force_in_seat: start.specific_force_at_pivot,
+        };
+        let next = self.stick.step_rk4(dt, &self.stick_state, &u);
+        if !next.to_array().iter().all(|v| v.is_finite()) {
+            return Err(CoupledError::Invalid { key: "stick state".into(), why: format!("non-finite at t = {t} s: {next:?}") });
+        }
+        self.stick_state = next;
+        Ok(())
+    }
+
+    fn check_handle(handle: usize) -> Result<(), CoupledError> {
+        match handle {
+            0 => Ok(()),
+            _ => Err(CoupledError::Invalid { key: "handle".into(), why: format!("the aircraft has one handle (0, the stick grip), got {handle}") }),
+        }
+    }
+}
+
+impl Host for AircraftHost {
+    type Error = CoupledError;
+
+    fn seat_motion(&self) -> Result<SeatMotion, CoupledError> {
+        self.start.map(|s| s.seat).ok_or_else(|| CoupledError::Invalid { key: "seat motion".into(), why: "no step begun".into() })
+    }
+
+    fn handle_motion(&self, handle: usize) -> Result<FrameMotion, CoupledError> {
+        Self::check_handle(handle)?;
+        let pelvis_from_seat = self.layout.pelvis_from_seat();
+        let gs = self.stick.grip_motion_in_seat(&self.stick_state);
+        Ok(FrameMotion {
+            pose: pelvis_from_seat * gs.pose,
+            linear_velocity: pelvis_from_seat.rotation * gs.linear_velocity,
+            angular_velocity: pelvis_from_seat.rotation * gs.angular_velocity,
+        })
+    }
+
+    fn sensed_load(&self, _handle: usize, grip: &GripWrench) -> Option<Vector3<f64>> {
+        match self.feedforward_wrench {
+            FeedForwardWrench::Measured => None,
+            FeedForwardWrench::StickLoad => {
+                let w = grip.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
+                let tau = self.stick.grip_torques(&self.stick_state, &w.force_on_stick, &w.torque_on_stick);
+                Some(self.layout.pelvis_from_seat().rotation * -self.stick.load_force(&self.stick_state, tau))
+            }
+        }
+    }
+
+    fn apply(&mut self, links: &[GripLink], grips: &[GripWrench], _seat_reaction: &Force) -> Result<(), CoupledError> {
+        for (l, w) in links.iter().zip(grips) {
+            Self::check_handle(l.handle)?;
+            self.grip = w.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
+        }
+        Ok(())
+    }
+}
+
+/// The coupled pilot–stick–aircraft system of one condition.
+pub struct CoupledSim {
+    /// The aircraft and its stick: the human's host.
+    pub cockpit: AircraftHost,
     /// The pilot.
     pub human: Human,
+    /// The right hand on the stick grip.
+    pub coupling: Coupling,
     /// The cognitive roll controller.
     pub roll: RollController,
+    /// The seat back and harness on the thorax (module doc), built from the layout's
+    /// `restraint` at construction: change this one, not the layout's, to change a running sim.
+    pub restraint: Restraint,
     dt: f64,
     t: f64,
     reference: StickReference,
-    hand_frame: FrameId,
-    /// `hand_from_grasp`: where the stick grip sits in the hand's `r_grip` frame (module doc).
-    grasp: Isometry3<f64>,
+    thorax_frame: FrameId,
     rest_targets: [SpatialTransform; 3],
     sample: Option<Sample>,
     ik_failures: usize,
     ik_stats: IkStats,
-    feedforward_wrench: FeedForwardWrench,
-    thorax_frame: FrameId,
-    /// The seat back and harness on the thorax (module doc), built from the layout's
-    /// `restraint` at construction: change this one, not the layout's, to change a running sim.
-    pub restraint: Restraint,
 }
 
 /// `a`-interpolation of two poses: linear in position, slerp in orientation.
@@ -259,13 +378,11 @@ impl CoupledSim {
         let roll = RollController::new(roll_params).map_err(|why| CoupledError::Invalid { key: "roll_controller".into(), why })?;
         let human = build_human(scenario, condition)?;
         let model = human.model();
-        let hand_frame = model.frame_id(&Limb::RightArm.tip_frame_name())?;
         let thorax_frame = model.frame_id("thorax_centre")?;
-        let mut fk = model.make_data();
-        // The seat back and harness meet the thorax where it sits in the seated posture.
+        // The seat back and harness meet the thorax where it sits in the rest posture.
         let (anchor, normal) = {
-            let q = &human.human_model().q_rest;
-            algo::forward_kinematics(model, &mut fk, &BaseMotion::fixed(Vector3::zeros()), q).map_err(dim_err)?;
+            let mut fk = model.make_data();
+            algo::forward_kinematics(model, &mut fk, &BaseMotion::fixed(Vector3::zeros()), &human.human_model().q_rest).map_err(dim_err)?;
             let f = model.frame(thorax_frame);
             let x = fk.world_from_body[f.body.0] * f.body_from_frame;
             (x.translation, x.rotation.column(0).into_owned())
@@ -276,7 +393,8 @@ impl CoupledSim {
             iso_to_st(&layout.in_pelvis(&layout.seat_from_right_foot_rest)),
             iso_to_st(&layout.in_pelvis(&layout.seat_from_left_foot_rest)),
         ];
-        let mut sim = CoupledSim {
+        let coupling = Coupling::new(vec![GripLink::new(&human, Limb::RightArm, 0, grip)?]);
+        let cockpit = AircraftHost {
             aircraft,
             trim,
             wind: scenario.wind()?,
@@ -284,21 +402,30 @@ impl CoupledSim {
             layout,
             stick,
             stick_state: StickState::default(),
-            grip,
+            feedforward_wrench: scenario.pilot.feedforward_wrench,
+            start: None,
+            grip: GripWrench {
+                frame: "seat",
+                force_on_hand: Vector3::zeros(),
+                torque_on_hand: Vector3::zeros(),
+                force_on_stick: Vector3::zeros(),
+                torque_on_stick: Vector3::zeros(),
+            },
+        };
+        let mut sim = CoupledSim {
+            cockpit,
             human,
+            coupling,
             roll,
+            restraint,
             dt: scenario.step_s,
             t: 0.0,
             reference: StickReference::default(),
-            hand_frame,
-            grasp: Isometry3::identity(),
+            thorax_frame,
             rest_targets,
             sample: None,
             ik_failures: 0,
             ik_stats: IkStats::default(),
-            feedforward_wrench: scenario.pilot.feedforward_wrench,
-            thorax_frame,
-            restraint,
         };
         sim.settle(&settle)?;
         Ok(sim)
@@ -311,12 +438,12 @@ impl CoupledSim {
             return Err(CoupledError::Invalid { key: name.into(), why });
         }
         // Seat motion of the trimmed flight for the reset of the filters.
-        let base = self.seat_base_motion()?.0;
-        self.human.reset(&base);
+        let seat = self.cockpit.begin_step()?.seat;
+        self.human.reset(&seat);
         let dt = self.dt;
         let n = move |d: f64| (d / dt).round() as usize;
-        // The tips' poses in the seated posture: the start of the reach.
-        let start: Vec<SpatialTransform> = self.human.step(dt, &StepInputs::new(base))?.limbs.iter().map(|l| l.tip_pose).collect();
+        // The tips' poses in the rest posture: the start of the reach.
+        let start: Vec<SpatialTransform> = self.human.step(dt, &StepInputs::new(seat))?.limbs.iter().map(|l| l.tip_pose).collect();
         let goal = [self.hand_target(&StickReference::default()), self.rest_targets[0], self.rest_targets[1], self.rest_targets[2]];
         let nr = n(s.reach_s).max(1);
         for i in 0..nr {
@@ -330,9 +457,7 @@ impl CoupledSim {
             self.advance(Mode { grip_factor: 0.0, stick_free: false, flying: false })?;
         }
         // The hand closes on the grip where it is: the grasp.
-        let hand = self.frame_motion(self.hand_frame)?.pose;
-        let grip0 = self.layout.pelvis_from_stick_grip(&self.stick, 0.0, 0.0);
-        self.grasp = hand.inverse() * grip0;
+        self.coupling.close_grasp(0, &self.human, &self.cockpit)?;
         let ne = n(s.engage_s).max(1);
         for i in 0..ne {
             self.advance(Mode { grip_factor: (i + 1) as f64 / ne as f64, stick_free: false, flying: false })?;
@@ -343,7 +468,7 @@ impl CoupledSim {
         self.t = 0.0;
         self.ik_failures = 0;
         self.ik_stats = IkStats::default();
-        self.state = AircraftState { time_s: 0.0, ..self.trim.state };
+        self.cockpit.state = AircraftState { time_s: 0.0, ..self.cockpit.trim.state };
         self.sample = None;
         Ok(())
     }
@@ -380,34 +505,7 @@ impl CoupledSim {
 
     /// The controls the stick currently commands (clamped to the surface limits).
     pub fn controls(&self) -> Controls {
-        self.stick.controls(&self.stick_state, &self.trim.controls).clamped(&self.aircraft.airframe.limits)
-    }
-
-    /// Seat motion for the human (pelvis axes) and the specific force at the stick pivot (seat
-    /// axes), with the aircraft's derivative and air data at the current state.
-    fn seat_base_motion(&self) -> Result<(SeatMotion, Vector3<f64>, f64, AirData), CoupledError> {
-        let controls = self.controls();
-        let d = self.aircraft.derivatives(self.state.time_s, &self.state, &controls, &self.wind)?;
-        let at_pelvis = self.aircraft.seat_motion(&self.state, &d, &self.layout.pelvis_origin_in_body());
-        let pm = self.layout.seat_motion_in_pelvis(&at_pelvis);
-        let base = SeatMotion { angular_velocity: pm.omega, angular_acceleration: pm.omega_dot, specific_force: pm.specific_force };
-        let pivot_body = (self.layout.body_from_seat() * nalgebra::Point3::from(self.stick.params.pivot_in_seat)).coords;
-        let at_pivot = self.aircraft.seat_motion(&self.state, &d, &pivot_body);
-        let at_cg = self.aircraft.seat_motion(&self.state, &d, &Vector3::zeros());
-        let n_z = -at_cg.specific_force_body.z / self.aircraft.gravity_mps2;
-        let air = match d.air {
-            Some(a) => a,
-            None => self.aircraft.air_data(self.state.time_s, &self.state, &self.wind)?,
-        };
-        Ok((base, frames::body_to_human(&at_pivot.specific_force_body), n_z, air))
-    }
-
-    /// A frame of the human in the pelvis frame with its velocity relative to the pelvis, at the
-    /// human's current state.
-    fn frame_motion(&self, frame: FrameId) -> Result<FrameMotion, CoupledError> {
-        let pose = self.human.frame_pose(frame)?;
-        let tw = self.human.frame_velocity(frame)?;
-        Ok(FrameMotion { pose: pose.to_isometry(), linear_velocity: tw.linear, angular_velocity: tw.angular })
+        self.cockpit.controls()
     }
 
     /// Advances the whole system by one step `dt` (module doc).
@@ -421,13 +519,14 @@ impl CoupledSim {
 
     /// The right hand's reference pose (pelvis frame) for stick reference angles.
     fn hand_target(&self, r: &StickReference) -> SpatialTransform {
-        iso_to_st(&(self.layout.pelvis_from_stick_grip(&self.stick, r.aileron_rad, r.elevator_rad) * self.grasp.inverse()))
+        let c = &self.cockpit;
+        iso_to_st(&(c.layout.pelvis_from_stick_grip(&c.stick, r.aileron_rad, r.elevator_rad) * self.coupling.links[0].grasp.inverse()))
     }
 
     /// `hand_from_grasp`: the pose of the stick's grip frame in the hand's `r_grip` frame when
     /// the two are coupled without load (set when the hand closes on the grip, at trim).
     pub fn grasp(&self) -> Isometry3<f64> {
-        self.grasp
+        self.coupling.links[0].grasp
     }
 
     fn advance(&mut self, mode: Mode) -> Result<(), CoupledError> {
@@ -439,11 +538,11 @@ impl CoupledSim {
         let t = self.t;
         // 1. gust.
         if mode.flying {
-            self.wind.advance(t, dt, &self.state);
+            self.cockpit.wind.advance(t, dt, &self.cockpit.state);
         }
         // 2. cognitive level.
-        let [phi, _, _] = self.state.euler();
-        self.reference = if mode.flying { self.roll.update(dt, phi, self.state.omega_body.x) } else { StickReference::default() };
+        let [phi, _, _] = self.cockpit.state.euler();
+        self.reference = if mode.flying { self.roll.update(dt, phi, self.cockpit.state.omega_body.x) } else { StickReference::default() };
         let reference = self.reference;
         // 3. stick reference angles → right hand's reference pose (pelvis frame).
         let targets = match override_targets {
@@ -451,55 +550,16 @@ impl CoupledSim {
             None => [Some(self.hand_target(&reference)), Some(self.rest_targets[0]), Some(self.rest_targets[1]), Some(self.rest_targets[2])],
         };
         if !mode.stick_free {
-            self.stick_state = StickState { aileron_rad: reference.aileron_rad, elevator_rad: reference.elevator_rad, ..StickState::default() };
+            self.cockpit.stick_state = StickState { aileron_rad: reference.aileron_rad, elevator_rad: reference.elevator_rad, ..StickState::default() };
         }
-        // Seat motion from the aircraft at the start of the step.
-        let (base, sf_pivot_seat, load_factor, air) = self.seat_base_motion()?;
-        let controls = self.controls();
-        let hinge = self.aircraft.hinge_moments(&self.state, &controls, &self.wind)?;
-        // 5. grip wrench from the start-of-step states (pelvis frame).
-        let hand = self.frame_motion(self.hand_frame)?;
-        let thorax = self.frame_motion(self.thorax_frame)?;
+        // The aircraft at the start of the step; the restraint from the thorax's state.
+        let start = self.cockpit.begin_step()?;
+        let thorax = frame_motion(&self.human, self.thorax_frame)?;
         let restraint_n = self.restraint.normal_force(&thorax.pose.translation.vector, &thorax.linear_velocity);
-        let pelvis_from_seat = self.layout.pelvis_from_seat();
-        let gs = self.stick.grip_motion_in_seat(&self.stick_state);
-        let stick_in_pelvis = FrameMotion {
-            pose: pelvis_from_seat * gs.pose,
-            linear_velocity: pelvis_from_seat.rotation * gs.linear_velocity,
-            angular_velocity: pelvis_from_seat.rotation * gs.angular_velocity,
-        };
-        // The hand's grasp frame (rigid on the hand) is what the grip spring holds to the stick.
-        let r_grasp = hand.pose.rotation * self.grasp.translation.vector;
-        let grasp = FrameMotion {
-            pose: hand.pose * self.grasp,
-            linear_velocity: hand.linear_velocity + hand.angular_velocity.cross(&r_grasp),
-            angular_velocity: hand.angular_velocity,
-        };
-        let mut w = self.grip.wrench(&grasp, &stick_in_pelvis, "pelvis");
-        // On the hand about its r_grip origin.
-        w.torque_on_hand += r_grasp.cross(&w.force_on_hand);
-        if mode.grip_factor != 1.0 {
-            w.force_on_hand *= mode.grip_factor;
-            w.torque_on_hand *= mode.grip_factor;
-            w.force_on_stick *= mode.grip_factor;
-            w.torque_on_stick *= mode.grip_factor;
-        }
-        let w_seat = w.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
-        // 4. the human.
-        let ext = [
-            ExternalWrench { frame: self.hand_frame, wrench: Force::new(w.torque_on_hand, w.force_on_hand) },
-            ExternalWrench { frame: self.thorax_frame, wrench: Force::new(Vector3::zeros(), self.restraint.normal * restraint_n) },
-        ];
-        // What the pilot's feed-forward senses of the grip wrench (module doc).
-        let sensed = match self.feedforward_wrench {
-            FeedForwardWrench::Measured => [None; 4],
-            FeedForwardWrench::StickLoad => {
-                let tau = self.stick.grip_torques(&self.stick_state, &w_seat.force_on_stick, &w_seat.torque_on_stick);
-                let f = pelvis_from_seat.rotation * -self.stick.load_force(&self.stick_state, tau);
-                [Some(Force::new(r_grasp.cross(&f), f)), None, None, None]
-            }
-        };
-        let out = self.human.step(dt, &StepInputs { seat: base, targets, wrenches: &ext, sensed })?;
+        let restraint = [ExternalWrench { frame: self.thorax_frame, wrench: Force::new(Vector3::zeros(), self.restraint.normal * restraint_n) }];
+        // 4., 5. the human with the grip wrench.
+        self.coupling.links[0].engagement = mode.grip_factor;
+        let out = self.coupling.step(&mut self.human, &mut self.cockpit, dt, targets, &restraint)?;
         self.ik_failures += out.limbs.iter().filter(|l| l.ik_held).count();
         if let (true, Some(ik)) = (mode.flying, &out.limbs[0].ik) {
             let st = &mut self.ik_stats;
@@ -509,92 +569,52 @@ impl CoupledSim {
             st.worst_orientation_error_rad = st.worst_orientation_error_rad.max(ik.orientation_error);
         }
         if mode.flying {
-            let gust_mps = match &self.wind {
+            let c = &self.cockpit;
+            let gust_mps = match &c.wind {
                 Wind::Gust(g) => g.profile(t),
                 _ => 0.0,
             };
             self.sample = Some(Sample {
                 t,
-                stick: self.stick_state,
+                stick: c.stick_state,
                 reference,
-                surfaces: (controls.aileron, controls.elevator),
-                hinge,
-                grip: w_seat,
+                surfaces: (start.controls.aileron, start.controls.elevator),
+                hinge: start.hinge,
+                grip: c.grip,
                 restraint_n,
-                aircraft: self.state,
-                air,
-                load_factor,
+                aircraft: c.state,
+                air: start.air,
+                load_factor: start.load_factor,
                 gust_mps,
             });
         }
         // 6. the stick.
         if mode.stick_free {
-            let u = StickInputs {
-                grip_force_in_seat: w_seat.force_on_stick,
-                grip_torque_in_seat: w_seat.torque_on_stick,
-                hinge,
-                specific_force_in_seat: sf_pivot_seat,
-            };
-            let next = self.stick.step_rk4(dt, &self.stick_state, &u);
-            if !next.to_array().iter().all(|v| v.is_finite()) {
-                return Err(CoupledError::Invalid { key: "stick state".into(), why: format!("non-finite at t = {t} s: {next:?}") });
-            }
-            self.stick_state = next;
+            self.cockpit.advance_stick(dt, t, &start)?;
         }
         // 7. the aircraft with the new surface angles.
         if mode.flying {
-            let controls = self.controls();
-            self.state = self.aircraft.step(dt, &self.state, &controls, &self.wind)?;
+            let c = &mut self.cockpit;
+            let controls = c.controls();
+            c.state = c.aircraft.step(dt, &c.state, &controls, &c.wind)?;
             self.t += dt;
         }
         Ok(())
     }
 
     /// The names of the recorded channels (JSBSim-like, unit suffixes), in the order of
-    /// [`CoupledSim::record_values`].
+    /// [`CoupledSim::record_values`] ([`CHANNELS`]).
     pub fn channel_names(&self) -> Vec<String> {
-        let mut n: Vec<String> = [
-            "stick_aileron_rad",
-            "stick_aileron_ref_rad",
-            "stick_elevator_rad",
-            "stick_elevator_ref_rad",
-            "stick_aileron_rate_rad_s",
-            "stick_elevator_rate_rad_s",
-            "surface_aileron_rad",
-            "surface_elevator_rad",
-            "hinge_aileron_Nm",
-            "hinge_elevator_Nm",
-            "grip_force_x_N",
-            "grip_force_y_N",
-            "grip_force_z_N",
-            "grip_torque_x_Nm",
-            "grip_torque_y_Nm",
-            "grip_torque_z_Nm",
-            "restraint_force_N",
-        ]
-        .iter()
-        .map(|s| s.to_string())
-        .collect();
-        for dof in Limb::RightArm.dof_names() {
-            for part in ["q_rad", "q_ref_rad", "tau_Nm", "tau_ff_Nm", "tau_pd_Nm", "tau_apd_Nm", "util_1"] {
-                n.push(format!("{dof}_{part}"));
+        let mut n = Vec::new();
+        for c in CHANNELS {
+            match c {
+                Channel::Sample(name, _) => n.push(name.to_string()),
+                Channel::ArmJoints(parts) => {
+                    for dof in Limb::RightArm.dof_names() {
+                        n.extend(parts.iter().map(|(part, _)| format!("{dof}_{part}")));
+                    }
+                }
             }
-        }
-        for s in [
-            "phi_rad",
-            "theta_rad",
-            "psi_rad",
-            "p_rad_s",
-            "q_rad_s",
-            "r_rad_s",
-            "alpha_rad",
-            "beta_rad",
-            "airspeed_mps",
-            "load_factor_g",
-            "altitude_m",
-            "gust_mps",
-        ] {
-            n.push(s.into());
         }
         n
     }
@@ -604,45 +624,17 @@ impl CoupledSim {
     pub fn record_values(&self, out: &mut Vec<f64>) -> Result<(), CoupledError> {
         let s = self.sample.as_ref().ok_or_else(|| CoupledError::Invalid { key: "record".into(), why: "no step taken yet".into() })?;
         out.clear();
-        out.extend_from_slice(&[
-            s.stick.aileron_rad,
-            s.reference.aileron_rad,
-            s.stick.elevator_rad,
-            s.reference.elevator_rad,
-            s.stick.aileron_rate_rad_s,
-            s.stick.elevator_rate_rad_s,
-            s.surfaces.0,
-            s.surfaces.1,
-            s.hinge.aileron,
-            s.hinge.elevator,
-            s.grip.force_on_hand.x,
-            s.grip.force_on_hand.y,
-            s.grip.force_on_hand.z,
-            s.grip.torque_on_hand.x,
-            s.grip.torque_on_hand.y,
-            s.grip.torque_on_hand.z,
-            s.restraint_n,
-        ]);
         let o = self.human.outputs();
-        for &d in &self.human.human_model().limb(Limb::RightArm).dofs {
-            out.extend_from_slice(&[o.q[d], o.q_ref[d], o.tau[d], o.tau_ff[d], o.tau_pd[d], o.tau_apd[d], o.utilisation[d]]);
+        for c in CHANNELS {
+            match c {
+                Channel::Sample(_, value) => out.push(value(s)),
+                Channel::ArmJoints(parts) => {
+                    for &d in &self.human.human_model().limb(Limb::RightArm).dofs {
+                        out.extend(parts.iter().map(|(_, value)| value(o, d)));
+                    }
+                }
+            }
         }
-        let [phi, theta, psi] = s.aircraft.euler();
-        let w = s.aircraft.omega_body;
-        out.extend_from_slice(&[
-            phi,
-            theta,
-            psi,
-            w.x,
-            w.y,
-            w.z,
-            s.air.alpha_rad,
-            s.air.beta_rad,
-            s.air.airspeed_mps,
-            s.load_factor,
-            s.aircraft.altitude_m(),
-            s.gust_mps,
-        ]);
         Ok(())
     }
 
@@ -681,7 +673,7 @@ impl CoupledSim {
             Primitive {
                 frame: "stick_shaft".into(),
                 id: "stick".into(),
-                shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, self.stick.params.length_m), radius: 0.015 },
+                shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, self.cockpit.stick.params.length_m), radius: 0.015 },
                 color: [0.2, 0.2, 0.2, 1.0],
             },
             // The seat back where the restraint holds the thorax: a 0.08 m board whose front face
@@ -734,21 +726,72 @@ impl CoupledSim {
         (frames, prims)
     }
 
-    /// The poses `parent_from_frame` of [`CoupledSim::scene`]'s frames now (the body poses from
-    /// the last forward kinematics, i.e. at the start of the last step).
+    /// The poses `parent_from_frame` of [`CoupledSim::scene`]'s frames now (the aircraft, the
+    /// stick and the body at the current state, time [`CoupledSim::time`]).
     pub fn scene_poses(&self, out: &mut Vec<Isometry3<f64>>) {
         out.clear();
-        let s = self.sample.as_ref().map_or(self.state, |s| s.aircraft);
-        let st = self.sample.as_ref().map_or(self.stick_state, |s| s.stick);
-        out.push(Isometry3::from_parts(Translation3::from(s.position_ned), s.attitude));
-        out.push(self.layout.body_from_seat());
-        out.push(self.layout.seat_from_pelvis);
-        out.push(self.stick.seat_from_shaft(st.aileron_rad, st.elevator_rad));
+        let c = &self.cockpit;
+        out.push(Isometry3::from_parts(Translation3::from(c.state.position_ned), c.state.attitude));
+        out.push(c.layout.body_from_seat());
+        out.push(c.layout.seat_from_pelvis);
+        out.push(c.stick.seat_from_shaft(c.stick_state.aileron_rad, c.stick_state.elevator_rad));
         for p in &self.human.kinematics().parent_from_body {
             out.push(p.to_isometry());
         }
     }
 }
+
+/// A recorded channel: a named value of the [`Sample`], or the right arm's joints (each of
+/// the seven DOFs, in q order, with every part: `<dof>_<part>`).
+pub enum Channel {
+    /// Name (with its unit suffix) and value.
+    Sample(&'static str, fn(&Sample) -> f64),
+    /// Parts (name suffix, value of DOF `d`) of the right arm's joints.
+    ArmJoints(&'static [(&'static str, fn(&HumanOutputs, usize) -> f64)]),
+}
+
+/// The recorded channels, in CSV order: the one table behind [`CoupledSim::channel_names`] and
+/// [`CoupledSim::record_values`].
+pub const CHANNELS: &[Channel] = &[
+    Channel::Sample("stick_aileron_rad", |s| s.stick.aileron_rad),
+    Channel::Sample("stick_aileron_ref_rad", |s| s.reference.aileron_rad),
+    Channel::Sample("stick_elevator_rad", |s| s.stick.elevator_rad),
+    Channel::Sample("stick_elevator_ref_rad", |s| s.reference.elevator_rad),
+    Channel::Sample("stick_aileron_rate_rad_s", |s| s.stick.aileron_rate_rad_s),
+    Channel::Sample("stick_elevator_rate_rad_s", |s| s.stick.elevator_rate_rad_s),
+    Channel::Sample("surface_aileron_rad", |s| s.surfaces.0),
+    Channel::Sample("surface_elevator_rad", |s| s.surfaces.1),
+    Channel::Sample("hinge_aileron_Nm", |s| s.hinge.aileron),
+    Channel::Sample("hinge_elevator_Nm", |s| s.hinge.elevator),
+    Channel::Sample("grip_force_x_N", |s| s.grip.force_on_hand.x),
+    Channel::Sample("grip_force_y_N", |s| s.grip.force_on_hand.y),
+    Channel::Sample("grip_force_z_N", |s| s.grip.force_on_hand.z),
+    Channel::Sample("grip_torque_x_Nm", |s| s.grip.torque_on_hand.x),
+    Channel::Sample("grip_torque_y_Nm", |s| s.grip.torque_on_hand.y),
+    Channel::Sample("grip_torque_z_Nm", |s| s.grip.torque_on_hand.z),
+    Channel::Sample("restraint_force_N", |s| s.restraint_n),
+    Channel::ArmJoints(&[
+        ("q_rad", |o, d| o.q[d]),
+        ("q_ref_rad", |o, d| o.q_ref[d]),
+        ("tau_Nm", |o, d| o.tau[d]),
+        ("tau_ff_Nm", |o, d| o.tau_ff[d]),
+        ("tau_pd_Nm", |o, d| o.tau_pd[d]),
+        ("tau_apd_Nm", |o, d| o.tau_apd[d]),
+        ("util_1", |o, d| o.utilisation[d]),
+    ]),
+    Channel::Sample("phi_rad", |s| s.aircraft.euler()[0]),
+    Channel::Sample("theta_rad", |s| s.aircraft.euler()[1]),
+    Channel::Sample("psi_rad", |s| s.aircraft.euler()[2]),
+    Channel::Sample("p_rad_s", |s| s.aircraft.omega_body.x),
+    Channel::Sample("q_rad_s", |s| s.aircraft.omega_body.y),
+    Channel::Sample("r_rad_s", |s| s.aircraft.omega_body.z),
+    Channel::Sample("alpha_rad", |s| s.air.alpha_rad),
+    Channel::Sample("beta_rad", |s| s.air.beta_rad),
+    Channel::Sample("airspeed_mps", |s| s.air.airspeed_mps),
+    Channel::Sample("load_factor_g", |s| s.load_factor),
+    Channel::Sample("altitude_m", |s| s.aircraft.altitude_m()),
+    Channel::Sample("gust_mps", |s| s.gust_mps),
+];
 
 /// How the right arm's IK did over a run: its solution is the reference the arm tracks.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -761,165 +804,4 @@ pub struct IkStats {
     pub worst_position_error_m: f64,
     /// The largest orientation error of a call's result (rad).
     pub worst_orientation_error_rad: f64,
-}
-
-/// The result of one condition.
-pub struct ConditionRun {
-    /// The condition.
-    pub condition: Condition,
-    /// Every channel per step (and the 3D scene if asked for).
-    pub recorder: Recorder,
-    /// Wall-clock time of the stepping (s), settling excluded.
-    pub wall_s: f64,
-    /// Wall-clock time of building and settling (s).
-    pub setup_wall_s: f64,
-    /// Simulated time (s).
-    pub sim_s: f64,
-    /// The pilot's URDF (for the MCAP attachment).
-    pub urdf: String,
-    /// Steps in which a limb's IK did not finish (its last solution was held).
-    pub ik_failures: usize,
-    /// The right arm's IK over the run.
-    pub ik: IkStats,
-}
-
-/// A peak over a time window: its value, when, and of which channel or joint.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Peak {
-    /// The peak |value|.
-    pub value: f64,
-    /// When (s).
-    pub time_s: f64,
-    /// The joint (for utilisation) or the empty string.
-    pub joint: String,
-}
-
-impl ConditionRun {
-    /// Real-time factor: simulated time over wall time of the stepping.
-    pub fn real_time_factor(&self) -> f64 {
-        self.sim_s / self.wall_s.max(1e-12)
-    }
-
-    /// Peak |f(row)| over the rows with time in `[lo, hi]` s (`row[0]` is the time).
-    fn peak_of(&self, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
-        let rec = &self.recorder;
-        (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
-            let v = f(r).abs();
-            if v > best.0 {
-                (v, r[0])
-            } else {
-                best
-            }
-        })
-    }
-
-    /// The most loaded joint over `[lo, hi]` s: the peak |utilisation| among the recorded
-    /// `<joint>_util_1` channels.
-    pub fn peak_utilisation(&self, lo: f64, hi: f64) -> Result<Peak, CoupledError> {
-        let mut best = Peak { value: 0.0, time_s: 0.0, joint: String::new() };
-        for name in self.recorder.channels().iter().filter(|n| n.ends_with("_util_1")) {
-            let j = self.recorder.index_of(name)? + 1;
-            let (value, time_s) = self.peak_of(lo, hi, |r| r[j]);
-            if value > best.value {
-                best = Peak { value, time_s, joint: name.trim_end_matches("_util_1").to_string() };
-            }
-        }
-        Ok(best)
-    }
-
-    /// The stick's peak deflections off its reference over `[lo, hi]` s (rad),
-    /// `[lateral, fore-aft]`.
-    pub fn peak_stick_deflection(&self, lo: f64, hi: f64) -> Result<[Peak; 2], CoupledError> {
-        let axis = |name: &str| -> Result<Peak, CoupledError> {
-            let x = self.recorder.index_of(&format!("stick_{name}_rad"))? + 1;
-            let r = self.recorder.index_of(&format!("stick_{name}_ref_rad"))? + 1;
-            let (value, time_s) = self.peak_of(lo, hi, |row| row[x] - row[r]);
-            Ok(Peak { value, time_s, joint: String::new() })
-        };
-        Ok([axis("aileron")?, axis("elevator")?])
-    }
-}
-
-/// Runs one condition of a scenario for `scenario.n_steps()` steps, recording every step and,
-/// if `scene_every_n_steps > 0`, the 3D scene every that many steps. `progress(i, n)` is called
-/// every 1 % of the steps.
-pub fn run_condition(
-    scenario: &Scenario,
-    condition: &Condition,
-    scene_every_n_steps: usize,
-    progress: &mut dyn FnMut(usize, usize),
-) -> Result<ConditionRun, CoupledError> {
-    let t0 = std::time::Instant::now();
-    let mut sim = CoupledSim::new(scenario, condition)?;
-    let setup_wall_s = t0.elapsed().as_secs_f64();
-    let mut rec = Recorder::new(&sim.channel_names())?;
-    let n = scenario.n_steps();
-    rec.reserve(n);
-    if scene_every_n_steps > 0 {
-        let (f, p) = sim.scene();
-        rec.set_scene(f, p)?;
-    }
-    let mut row = Vec::new();
-    let mut poses = Vec::new();
-    let every = (n / 100).max(1);
-    let t1 = std::time::Instant::now();
-    for i in 0..n {
-        sim.step()?;
-        sim.record_values(&mut row)?;
-        rec.push(sim.sample().map_or(0.0, |s| s.t), &row)?;
-        if scene_every_n_steps > 0 && i % scene_every_n_steps == 0 {
-            sim.scene_poses(&mut poses);
-            rec.push_scene(sim.sample().map_or(0.0, |s| s.t), &poses)?;
-        }
-        if i % every == 0 || i + 1 == n {
-            progress(i + 1, n);
-        }
-    }
-    let wall_s = t1.elapsed().as_secs_f64();
-    let urdf = dhm_core::urdf::to_urdf(sim.human.model());
-    Ok(ConditionRun {
-        condition: condition.clone(),
-        recorder: rec,
-        wall_s,
-        setup_wall_s,
-        sim_s: n as f64 * scenario.step_s,
-        urdf,
-        ik_failures: sim.ik_failures(),
-        ik: sim.ik_stats(),
-    })
-}
-
-/// Writes one condition's CSV (`<name>.csv`) and MCAP log (`<name>.mcap`: 3D scene, every
-/// signal, the pilot's URDF and the scenario as attachments, scenario and software version as
-/// metadata) into `dir`. Returns the two paths.
-pub fn write_condition_outputs(
-    dir: &std::path::Path,
-    scenario: &Scenario,
-    run: &ConditionRun,
-) -> Result<(std::path::PathBuf, std::path::PathBuf), CoupledError> {
-    use crate::record::{McapAttachment, McapOptions};
-    use std::collections::BTreeMap;
-    std::fs::create_dir_all(dir).map_err(|e| CoupledError::Invalid { key: "output directory".into(), why: format!("creating {}: {e}", dir.display()) })?;
-    let name = &run.condition.name;
-    let csv = dir.join(format!("{name}.csv"));
-    run.recorder.write_csv_file(&csv)?;
-    let scenario_toml = scenario.to_toml_string()?;
-    let mut metadata = BTreeMap::new();
-    metadata.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), scenario_toml.clone()), ("condition".to_string(), name.clone())]));
-    metadata.insert(
-        "software".to_string(),
-        BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
-    );
-    let opts = McapOptions {
-        metadata,
-        attachments: vec![
-            McapAttachment { name: "pilot.urdf".into(), media_type: "application/xml".into(), data: run.urdf.clone().into_bytes() },
-            McapAttachment { name: "scenario.toml".into(), media_type: "application/toml".into(), data: scenario_toml.into_bytes() },
-        ],
-        signal_every_n_rows: 1,
-        scene_update_period_s: 1.0,
-    };
-    let mcap = dir.join(format!("{name}.mcap"));
-    run.recorder.write_mcap_file(&mcap, &opts)?;
-    Ok((csv, mcap))
 }

@@ -1,13 +1,23 @@
 //! `dhm` — a digital human model for the dynamic analysis of human–machine interaction.
 //!
-//! This facade re-exports the human (`dhm_core`); the pilot-in-the-loop coupling with the
-//! aircraft lands here with its issue.
+//! This facade re-exports the human ([`core`], the `dhm-core` crate) and couples it to
+//! machines: the generic coupling ([`coupling`]: a [`coupling::Host`] trait, grip links, one
+//! fixed step), the pilot study's aircraft and cockpit ([`coupled`], [`cockpit`], [`pilot`],
+//! [`scenario`]), a rapier rigid body as a host ([`rapier`], feature `rapier`), recording
+//! ([`record`]) and the study's runner ([`study`], feature `study`).
+//!
+//! Cargo features (all on by default): `study` (the runner and its files), `figures` (PNG
+//! figures: plotters), `mcap` (MCAP logs), `rapier` (rapier3d-f64). A host that embeds only the
+//! human and the coupling uses `default-features = false`.
 
 pub use dhm_core as core;
 
 pub mod cockpit;
 pub mod coupled;
+pub mod coupling;
 pub mod frames;
 pub mod pilot;
 pub mod record;
 pub mod scenario;
+#[cfg(feature = "study")]
+pub mod study;

@@ -2,8 +2,9 @@
 //! the paper's qualitative findings (paper IV), determinism, malformed scenarios.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
-use dhm::coupled::{run_condition, ConditionRun, CoupledSim};
+use dhm::coupled::CoupledSim;
 use dhm::scenario::Scenario;
+use dhm::study::{run_condition, ConditionRun};
 
 /// The built-in paper scenario shortened to `duration_s`, with extra TOML lines appended to the
 /// `[pilot.overrides]` table.
@@ -292,8 +293,8 @@ fn the_stick_load_feed_forward_senses_only_what_moves_the_stick() {
             sim.step().expect("step");
             let l = &sim.human.outputs().limbs[0];
             // The filter's output and the measured wrench, limb base axes at the hand.
-            let grip = sim.stick.seat_from_grip(sim.stick_state.aileron_rad, sim.stick_state.elevator_rad).translation.vector;
-            let shaft = sim.layout.pelvis_from_seat().rotation * (grip - sim.stick.params.pivot_in_seat);
+            let grip = sim.cockpit.stick.seat_from_grip(sim.cockpit.stick_state.aileron_rad, sim.cockpit.stick_state.elevator_rad).translation.vector;
+            let shaft = sim.cockpit.layout.pelvis_from_seat().rotation * (grip - sim.cockpit.stick.params.pivot_in_seat);
             let shaft_in_base = l.base_pose.rotation.transpose() * shaft.normalize();
             let f = l.tip_wrench_filtered.linear;
             let m = l.tip_wrench.linear;
@@ -390,7 +391,7 @@ fn the_logs_and_figures_of_every_condition_are_written_and_read_back() {
     let dir = std::path::Path::new(TEST_OUT);
     let _ = std::fs::remove_dir_all(dir);
     for run in &runs {
-        let (csv, mcap_path) = dhm::coupled::write_condition_outputs(dir, &s, run).expect("outputs");
+        let (csv, mcap_path) = dhm::study::write_condition_outputs(dir, &s, run).expect("outputs");
         let text = std::fs::read_to_string(&csv).expect("csv");
         assert_eq!(text.lines().count(), 1 + 5000, "header + one row per step");
         assert!(text.lines().next().unwrap().starts_with("time_s,stick_aileron_rad,stick_aileron_ref_rad"));

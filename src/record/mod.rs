@@ -1,5 +1,6 @@
-//! Recording: named time series (CSV), PNG figures in the manner of the paper's Figs. 6–9,
-//! and MCAP logs that Foxglove opens as a 3D scene with plots.
+//! Recording: named time series (CSV), PNG figures in the manner of the paper's Figs. 6–9
+//! (feature `figures`), and MCAP logs that Foxglove opens as a 3D scene with plots (feature
+//! `mcap`).
 //!
 //! # Channels
 //! Every series has a name in the manner of JSBSim's property names that ends in its unit:
@@ -18,10 +19,14 @@
 //! `serde_json` (sorted keys, shortest round-trip floats), so the same run gives byte-identical
 //! files.
 
+#[cfg(feature = "mcap")]
 pub mod mcap;
+#[cfg(feature = "figures")]
 pub mod plot;
 
+#[cfg(feature = "mcap")]
 pub use self::mcap::{McapAttachment, McapOptions};
+#[cfg(feature = "figures")]
 pub use self::plot::{paper_figures, plot_panels, FigureSpec, PanelSpec, SeriesSpec};
 
 use nalgebra::{Isometry3, Vector3};

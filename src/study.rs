@@ -1,0 +1,167 @@
+//! The study's runner: one condition of a scenario run to its end and recorded, the peaks the
+//! summary and the tests read, and the condition's files (CSV, MCAP). Feature `study`.
+
+use crate::coupled::{CoupledError, CoupledSim, IkStats};
+use crate::record::Recorder;
+use crate::scenario::{Condition, Scenario};
+
+/// The result of one condition.
+pub struct ConditionRun {
+    /// The condition.
+    pub condition: Condition,
+    /// Every channel per step (and the 3D scene if asked for).
+    pub recorder: Recorder,
+    /// Wall-clock time of the stepping (s), settling excluded.
+    pub wall_s: f64,
+    /// Wall-clock time of building and settling (s).
+    pub setup_wall_s: f64,
+    /// Simulated time (s).
+    pub sim_s: f64,
+    /// The pilot's URDF (for the MCAP attachment).
+    pub urdf: String,
+    /// Steps in which a limb's IK did not finish (its last solution was held).
+    pub ik_failures: usize,
+    /// The right arm's IK over the run.
+    pub ik: IkStats,
+}
+
+/// A peak over a time window: its value, when, and of which channel or joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Peak {
+    /// The peak |value|.
+    pub value: f64,
+    /// When (s).
+    pub time_s: f64,
+    /// The joint (for utilisation) or the empty string.
+    pub joint: String,
+}
+
+impl ConditionRun {
+    /// Real-time factor: simulated time over wall time of the stepping.
+    pub fn real_time_factor(&self) -> f64 {
+        self.sim_s / self.wall_s.max(1e-12)
+    }
+
+    /// Peak |f(row)| over the rows with time in `[lo, hi]` s (`row[0]` is the time).
+    fn peak_of(&self, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
+        let rec = &self.recorder;
+        (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
+            let v = f(r).abs();
+            if v > best.0 {
+                (v, r[0])
+            } else {
+                best
+            }
+        })
+    }
+
+    /// The most loaded joint over `[lo, hi]` s: the peak |utilisation| among the recorded
+    /// `<joint>_util_1` channels.
+    pub fn peak_utilisation(&self, lo: f64, hi: f64) -> Result<Peak, CoupledError> {
+        let mut best = Peak { value: 0.0, time_s: 0.0, joint: String::new() };
+        for name in self.recorder.channels().iter().filter(|n| n.ends_with("_util_1")) {
+            let j = self.recorder.index_of(name)? + 1;
+            let (value, time_s) = self.peak_of(lo, hi, |r| r[j]);
+            if value > best.value {
+                best = Peak { value, time_s, joint: name.trim_end_matches("_util_1").to_string() };
+            }
+        }
+        Ok(best)
+    }
+
+    /// The stick's peak deflections off its reference over `[lo, hi]` s (rad),
+    /// `[lateral, fore-aft]`.
+    pub fn peak_stick_deflection(&self, lo: f64, hi: f64) -> Result<[Peak; 2], CoupledError> {
+        let axis = |name: &str| -> Result<Peak, CoupledError> {
+            let x = self.recorder.index_of(&format!("stick_{name}_rad"))? + 1;
+            let r = self.recorder.index_of(&format!("stick_{name}_ref_rad"))? + 1;
+            let (value, time_s) = self.peak_of(lo, hi, |row| row[x] - row[r]);
+            Ok(Peak { value, time_s, joint: String::new() })
+        };
+        Ok([axis("aileron")?, axis("elevator")?])
+    }
+}
+
+/// Runs one condition of a scenario for `scenario.n_steps()` steps, recording every step and,
+/// if `scene_every_n_steps > 0`, the 3D scene every that many steps. `progress(i, n)` is called
+/// every 1 % of the steps.
+pub fn run_condition(
+    scenario: &Scenario,
+    condition: &Condition,
+    scene_every_n_steps: usize,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<ConditionRun, CoupledError> {
+    let t0 = std::time::Instant::now();
+    let mut sim = CoupledSim::new(scenario, condition)?;
+    let setup_wall_s = t0.elapsed().as_secs_f64();
+    let mut rec = Recorder::new(&sim.channel_names())?;
+    let n = scenario.n_steps();
+    rec.reserve(n);
+    if scene_every_n_steps > 0 {
+        let (f, p) = sim.scene();
+        rec.set_scene(f, p)?;
+    }
+    let mut row = Vec::new();
+    let mut poses = Vec::new();
+    let every = (n / 100).max(1);
+    let t1 = std::time::Instant::now();
+    for i in 0..n {
+        sim.step()?;
+        sim.record_values(&mut row)?;
+        rec.push(sim.sample().map_or(0.0, |s| s.t), &row)?;
+        if scene_every_n_steps > 0 && i % scene_every_n_steps == 0 {
+            sim.scene_poses(&mut poses);
+            rec.push_scene(sim.time(), &poses)?;
+        }
+        if i % every == 0 || i + 1 == n {
+            progress(i + 1, n);
+        }
+    }
+    let wall_s = t1.elapsed().as_secs_f64();
+    let urdf = dhm_core::urdf::to_urdf(sim.human.model());
+    Ok(ConditionRun {
+        condition: condition.clone(),
+        recorder: rec,
+        wall_s,
+        setup_wall_s,
+        sim_s: n as f64 * scenario.step_s,
+        urdf,
+        ik_failures: sim.ik_failures(),
+        ik: sim.ik_stats(),
+    })
+}
+
+/// Writes one condition's CSV (`<name>.csv`) and MCAP log (`<name>.mcap`: 3D scene, every
+/// signal, the pilot's URDF and the scenario as attachments, scenario and software version as
+/// metadata) into `dir`. Returns the two paths.
+pub fn write_condition_outputs(
+    dir: &std::path::Path,
+    scenario: &Scenario,
+    run: &ConditionRun,
+) -> Result<(std::path::PathBuf, std::path::PathBuf), CoupledError> {
+    use crate::record::{McapAttachment, McapOptions};
+    use std::collections::BTreeMap;
+    std::fs::create_dir_all(dir).map_err(|e| CoupledError::Invalid { key: "output directory".into(), why: format!("creating {}: {e}", dir.display()) })?;
+    let name = &run.condition.name;
+    let csv = dir.join(format!("{name}.csv"));
+    run.recorder.write_csv_file(&csv)?;
+    let scenario_toml = scenario.to_toml_string()?;
+    let mut metadata = BTreeMap::new();
+    metadata.insert("scenario".to_string(), BTreeMap::from([("toml".to_string(), scenario_toml.clone()), ("condition".to_string(), name.clone())]));
+    metadata.insert(
+        "software".to_string(),
+        BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+    );
+    let opts = McapOptions {
+        metadata,
+        attachments: vec![
+            McapAttachment { name: "pilot.urdf".into(), media_type: "application/xml".into(), data: run.urdf.clone().into_bytes() },
+            McapAttachment { name: "scenario.toml".into(), media_type: "application/toml".into(), data: scenario_toml.into_bytes() },
+        ],
+        signal_every_n_rows: 1,
+        scene_update_period_s: 1.0,
+    };
+    let mcap = dir.join(format!("{name}.mcap"));
+    run.recorder.write_mcap_file(&mcap, &opts)?;
+    Ok((csv, mcap))
+}
