@@ -393,7 +393,7 @@ impl CoupledSim {
             iso_to_st(&layout.in_pelvis(&layout.seat_from_right_foot_rest)),
             iso_to_st(&layout.in_pelvis(&layout.seat_from_left_foot_rest)),
         ];
-        let coupling = Coupling::new(vec![GripLink::new(&human, Limb::RightArm, 0, grip)?]);
+        let coupling = Coupling::new(vec![GripLink::new(&human, Limb::RightArm.tip_frame_name().as_str(), 0, grip)?]);
         let cockpit = AircraftHost {
             aircraft,
             trim,

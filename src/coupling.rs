@@ -48,12 +48,13 @@ pub trait Host {
     fn apply(&mut self, links: &[GripLink], grips: &[GripWrench], seat_reaction: &Force) -> Result<(), Self::Error>;
 }
 
-/// A limb holding one of the host's handles.
+/// A frame of the human (a hand's or foot's tip frame) holding one of the host's handles.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GripLink {
-    /// The limb.
-    pub limb: Limb,
-    /// The limb's tip frame (`r_grip`, `l_grip`, `r_sole`, `l_sole`).
+    /// The limb whose tip `frame` is (`None` for another frame): its feed-forward can be told
+    /// the load ([`Host::sensed_load`]).
+    pub limb: Option<Limb>,
+    /// The human's frame that holds the handle (`r_grip`, `l_grip`, `r_sole`, `l_sole`, …).
     pub frame: FrameId,
     /// The host's handle index.
     pub handle: usize,
@@ -67,10 +68,12 @@ pub struct GripLink {
 }
 
 impl GripLink {
-    /// A link of `limb`'s tip to `handle`, fully engaged, with the grasp frame at the tip frame.
-    pub fn new(human: &Human, limb: Limb, handle: usize, grip: Grip) -> Result<Self, HumanError> {
-        let frame = limb.tip_frame_name().as_str().frame_id(human.model())?;
-        Ok(Self { limb, frame, handle, grip, grasp: Isometry3::identity(), engagement: 1.0 })
+    /// A link of the human's `frame` (by id or name) to `handle`, fully engaged, with the grasp
+    /// frame at `frame`. An unknown frame is an error that names it.
+    pub fn new(human: &Human, frame: impl FrameKey, handle: usize, grip: Grip) -> Result<Self, HumanError> {
+        let frame = frame.frame_id(human.model())?;
+        let tip = |l: &Limb| human.human_model().limb(*l).tip_frame == frame;
+        Ok(Self { limb: Limb::ALL.iter().copied().find(tip), frame, handle, grip, grasp: Isometry3::identity(), engagement: 1.0 })
     }
 }
 
@@ -123,7 +126,7 @@ impl Coupling {
             linear_velocity: hand.linear_velocity + hand.angular_velocity.cross(&r_grasp),
             angular_velocity: hand.angular_velocity,
         };
-        let mut w = l.grip.wrench(&grasp, &handle, "seat");
+        let mut w = l.grip.wrench(&grasp, &handle, "human_base");
         // On the hand about its tip frame's origin.
         w.torque_on_hand += r_grasp.cross(&w.force_on_hand);
         if l.engagement != 1.0 {
@@ -153,8 +156,8 @@ impl Coupling {
             let (w, r_grasp) = self.grip_wrench(k, human, host)?;
             let l = &self.links[k];
             self.wrenches.push(ExternalWrench { frame: l.frame, wrench: Force::new(w.torque_on_hand, w.force_on_hand) });
-            if let Some(f) = host.sensed_load(l.handle, &w) {
-                sensed[Limb::ALL.iter().position(|&x| x == l.limb).unwrap_or(0)] = Some(Force::new(r_grasp.cross(&f), f));
+            if let (Some(limb), Some(f)) = (l.limb, host.sensed_load(l.handle, &w)) {
+                sensed[Limb::ALL.iter().position(|&x| x == limb).unwrap_or(0)] = Some(Force::new(r_grasp.cross(&f), f));
             }
             self.grips.push(w);
         }

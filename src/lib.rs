@@ -17,6 +17,8 @@ pub mod coupled;
 pub mod coupling;
 pub mod frames;
 pub mod pilot;
+#[cfg(feature = "rapier")]
+pub mod rapier;
 pub mod record;
 pub mod scenario;
 #[cfg(feature = "study")]

@@ -154,8 +154,8 @@ fn seat_reaction_at_rest_is_the_weight() {
         assert!((m - mass).abs() < 1e-12 * mass, "center_of_mass mass {m} vs model {mass}");
         // The body presses down on its seat: the force is downward, about its weight.
         assert!(reaction.linear.z < -0.9 * mass * 9.81, "step {k}: seat reaction {:?} N is not the weight pressing down", reaction.linear);
-        // The first second settles (the IK's posture row moves the arms in their nullspace);
-        // the second is compared.
+        // The first second may still settle (the IK's posture row can move the arms in their
+        // nullspace); the second is compared.
         if k < 1000 {
             continue;
         }
@@ -231,76 +231,124 @@ fn seat_reaction_is_the_momentum_the_seat_gives_up() {
     }
 }
 
-/// The rotation vector θ (seat axes) with `R₁ = exp([θ]×) R₀`.
+/// The rotation vector θ (seat axes) with `R₁ = exp([θ]×) R₀`, from the axial vector
+/// `sin|θ| θ/|θ|` of the skew part of `R₁R₀ᵀ` and `atan2`: accurate for tiny angles too (an `acos` of
+/// the trace loses half the digits there).
 fn rotation_vector(r1: &Mat3, r0: &Mat3) -> Vec3 {
-    nalgebra::Rotation3::from_matrix_unchecked(r1 * r0.transpose()).scaled_axis()
+    let r = r1 * r0.transpose();
+    let s = Vec3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) * 0.5;
+    let angle = s.norm().atan2(0.5 * (r.trace() - 1.0));
+    if s.norm() > 0.0 {
+        s * (angle / s.norm())
+    } else {
+        Vec3::zeros()
+    }
 }
 
-#[test]
-fn read_access_matches_forward_kinematics() {
+/// What [`read_access_matches_forward_kinematics`] measures on the reach at step `dt`.
+struct ReadAccess {
+    /// max |frame_pose − FK|, |CoM − algo::center_of_mass| (entries).
+    pose: Real,
+    com: Real,
+    /// max |frame_velocity − central difference of FK along q̇| (h = 1e-6), linear and angular.
+    twist_fk: (Real, Real),
+    /// max |mean of the twists at a step's ends − pose difference over the step / dt|.
+    twist_step: (Real, Real),
+    /// Peak speed [m/s] and angular speed [rad/s] of r_grip.
+    peak: (Real, Real),
+    /// The human after the run, for the bad-input checks.
+    human: Human,
+}
+
+fn read_access_on_the_reach(dt: Real) -> ReadAccess {
     let mut h = human(G);
-    let mut targets = rest_targets(&mut h, G);
+    let out = h.step(dt, &StepInputs::new(SeatMotion::at_rest(G))).unwrap();
+    let mut targets: [Option<SpatialTransform>; 4] = std::array::from_fn(|k| Some(out.limbs[k].tip_pose));
     let start = targets[0].unwrap();
     let model = h.model().clone();
     let mut data = model.make_data();
     let grip = model.frame_id("r_grip").unwrap();
+    let f = model.frame(grip).clone();
+    let fk_pose = |data: &mut Data, q: &DVec| {
+        algo::forward_kinematics(&model, data, &BaseMotion::fixed(G), q).unwrap();
+        data.world_from_body[f.body.0] * f.body_from_frame
+    };
+    let mut r = ReadAccess { pose: 0.0, com: 0.0, twist_fk: (0.0, 0.0), twist_step: (0.0, 0.0), peak: (0.0, 0.0), human: Human::builtin().unwrap() };
     // (pose, twist) of r_grip after each step of the reach.
     let mut hist: Vec<(SpatialTransform, dhm_core::spatial::Motion)> = Vec::new();
-    let (mut worst_pose, mut worst_com, mut worst_v, mut worst_w, mut peak_v, mut peak_w): (Real, Real, Real, Real, Real, Real) =
-        (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
-    for k in 0..400 {
-        targets[0] = Some(reach_target(&start, k as Real * DT));
-        h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets)).unwrap();
-        let q = h.q().into_owned();
+    for k in 0..(0.4 / dt).round() as usize {
+        targets[0] = Some(reach_target(&start, k as Real * dt));
+        h.step(dt, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets)).unwrap();
+        let (q, v) = (h.q().into_owned(), h.v().into_owned());
         // Pose: FK at q() and the frame's placement on its body.
-        algo::forward_kinematics(&model, &mut data, &BaseMotion::fixed(G), &q).unwrap();
-        let f = model.frame(grip);
-        let fk = data.world_from_body[f.body.0] * f.body_from_frame;
+        let fk = fk_pose(&mut data, &q);
         let pose = h.frame_pose("r_grip").unwrap();
-        worst_pose = worst_pose.max((pose.rotation - fk.rotation).amax()).max((pose.translation - fk.translation).amax());
+        r.pose = r.pose.max((pose.rotation - fk.rotation).amax()).max((pose.translation - fk.translation).amax());
         // By id and by name: the same.
         assert_eq!(h.frame_pose(grip).unwrap(), pose);
         let tw = h.frame_velocity("r_grip").unwrap();
         assert_eq!(h.frame_velocity(grip).unwrap(), tw);
+        // The twist against FK moved along q̇ at a frozen instant: x(q ± h q̇), central.
+        let hh = 1e-6;
+        let (xp, xm) = (fk_pose(&mut data, &(&q + &v * hh)), fk_pose(&mut data, &(&q - &v * hh)));
+        let v_fk = (xp.translation - xm.translation) / (2.0 * hh);
+        let w_fk = rotation_vector(&xp.rotation, &xm.rotation) / (2.0 * hh);
+        r.twist_fk = (r.twist_fk.0.max((tw.linear - v_fk).norm()), r.twist_fk.1.max((tw.angular - w_fk).norm()));
         let (c, m) = h.center_of_mass();
         let (c_ref, m_ref) = algo::center_of_mass(&model, &mut data, &BaseMotion::fixed(G), &q).unwrap();
-        worst_com = worst_com.max((c - c_ref).amax()).max((m - m_ref).abs());
+        r.com = r.com.max((c - c_ref).amax()).max((m - m_ref).abs());
+        r.peak = (r.peak.0.max(tw.linear.norm()), r.peak.1.max(tw.angular.norm()));
         hist.push((pose, tw));
     }
-    // Each step's pose difference against the mean of the twists at its two ends (the
-    // trapezoidal rule): within a step the inputs are held and the motion is smooth, whereas
-    // across a step boundary the joint accelerations jump (q_ik, hence the reference filter's
-    // acceleration, changes per step; at the reach's start by ~50 rad/s² at the wrist), which
-    // would put an O(dt · Δq̈) error into a central difference over two steps. The trapezoid's
-    // error is dt²/12 |x⃛| (and for the rotation the commutator term dt²/12 |ω × ω̇|): with the
-    // hand's jerk up to ~1e4 m/s³ in the closed loop (450 m/s³ of the minimum-jerk target,
-    // amplified by the lagging PD loop) that is ≤ 1e-3 m/s; the RK4 trajectory's own error is
-    // O(dt⁴) far below. 2e-3 of the peak speed bounds it, while a twist in the frame's own
-    // axes instead of the seat's, or about another point, is off by O(1) of the peak.
     for k in 0..hist.len() - 1 {
         let ((x0, t0), (x1, t1)) = (&hist[k], &hist[k + 1]);
-        let v_fd = (x1.translation - x0.translation) / DT;
-        let w_fd = rotation_vector(&x1.rotation, &x0.rotation) / DT;
-        worst_v = worst_v.max(((t0.linear + t1.linear) * 0.5 - v_fd).norm());
-        worst_w = worst_w.max(((t0.angular + t1.angular) * 0.5 - w_fd).norm());
-        peak_v = peak_v.max(t0.linear.norm());
-        peak_w = peak_w.max(t0.angular.norm());
+        let v_fd = (x1.translation - x0.translation) / dt;
+        let w_fd = rotation_vector(&x1.rotation, &x0.rotation) / dt;
+        r.twist_step.0 = r.twist_step.0.max(((t0.linear + t1.linear) * 0.5 - v_fd).norm());
+        r.twist_step.1 = r.twist_step.1.max(((t0.angular + t1.angular) * 0.5 - w_fd).norm());
     }
+    r.human = h;
+    r
+}
+
+#[test]
+fn read_access_matches_forward_kinematics() {
+    let r = read_access_on_the_reach(DT);
+    let r2 = read_access_on_the_reach(DT / 2.0);
     eprintln!(
-        "read access: |pose − FK| ≤ {worst_pose:e}, |CoM − algo| ≤ {worst_com:e}; |v − FD| ≤ {worst_v:e} m/s (peak {peak_v} m/s), |ω − FD| ≤ {worst_w:e} rad/s (peak {peak_w} rad/s)"
+        "read access: |pose − FK| ≤ {:e}, |CoM − algo| ≤ {:e}; twist vs FK along q̇: {:e} m/s, {:e} rad/s; \
+         vs one step at dt: {:e} m/s, {:e} rad/s, at dt/2: {:e} m/s, {:e} rad/s (peaks {} m/s, {} rad/s)",
+        r.pose, r.com, r.twist_fk.0, r.twist_fk.1, r.twist_step.0, r.twist_step.1, r2.twist_step.0, r2.twist_step.1, r.peak.0, r.peak.1
     );
-    // Same products in the same order: equal to rounding.
-    assert!(worst_pose < 1e-12, "frame_pose vs FK: {worst_pose:e}");
-    assert!(worst_com < 1e-12, "center_of_mass vs algo::center_of_mass: {worst_com:e}");
-    assert!(peak_v > 0.5, "the reach moves the hand: peak speed {peak_v} m/s");
-    assert!(worst_v < 2e-3 * peak_v, "frame_velocity linear vs central difference: {worst_v:e} m/s (peak {peak_v} m/s)");
-    assert!(worst_w < 2e-3 * peak_w, "frame_velocity angular vs central difference: {worst_w:e} rad/s (peak {peak_w} rad/s)");
+    // Same products as FK: equal to rounding.
+    assert!(r.pose < 1e-12, "frame_pose vs FK: {:e}", r.pose);
+    assert!(r.com < 1e-12, "center_of_mass vs algo::center_of_mass: {:e}", r.com);
+    assert!(r.peak.0 > 0.5 && r.peak.1 > 0.5, "the reach moves the hand: peak speeds {:?}", r.peak);
+    // At a frozen instant: a central difference with h = 1e-6 has error h²/6 |x⃛| ≈ 1e-12 plus
+    // rounding 1e-16 / h ≈ 1e-10. A twist in the frame's own axes instead of the seat's, or
+    // about the body origin instead of the frame's, is off by O(1) of the peak.
+    assert!(r.twist_fk.0 < 1e-8 && r.twist_fk.1 < 1e-8, "frame_velocity vs FK along q̇: {:?}", r.twist_fk);
+    // Over one step: the pose difference against the mean of the twists at the step's two ends
+    // (trapezoidal rule). Within a step the inputs are held and the motion is smooth; across a
+    // boundary the joint accelerations jump (q_ik, hence the reference filter's acceleration,
+    // changes each step), which would put an O(dt·Δq̈) error into a central difference over two
+    // steps. The trapezoid's error is dt²/12 |x⃛| with x⃛ the jerk within a step: the reference
+    // filter's r⃛ = −ω_r² ṙ − 2ω_r r̈ between IK updates (ω_r = 40 rad/s, ṙ up to ~3 rad/s, r̈
+    // up to ~50 rad/s² at the reach's start: ~1e4 rad/s³ per joint) summed over the arm's
+    // joints, ≲ 2.4e4 rad/s³ (m/s³ with the ~0.6 m arm): 2e-3 rad/s (m/s) at dt = 1e-3. That it
+    // is this quadrature error and no convention error is checked by halving dt: the error
+    // falls fourfold (O(dt²)), where an error of frame or point would not fall at all.
+    assert!(r.twist_step.0 < 2e-3 && r.twist_step.1 < 2e-3, "frame_velocity vs pose difference over one step: {:?} (m/s, rad/s)", r.twist_step);
+    for (a, b, what) in [(r.twist_step.0, r2.twist_step.0, "linear"), (r.twist_step.1, r2.twist_step.1, "angular")] {
+        assert!(b < a / 3.0, "{what}: the one-step error does not fall as dt²: {a:e} at dt, {b:e} at dt/2");
+    }
     // Bad frames: an error naming what is wrong, no panic.
+    let h = &r.human;
     let e = h.frame_pose("r_gripp").unwrap_err().to_string();
     assert!(e.contains("r_gripp") && e.contains("frame"), "{e}");
     let e = h.frame_velocity("no_such_frame").unwrap_err().to_string();
     assert!(e.contains("no_such_frame"), "{e}");
-    let n = model.frames().len();
+    let n = h.model().frames().len();
     let e = h.frame_pose(FrameId(n)).unwrap_err().to_string();
     assert!(e.contains("out of range") && e.contains(&n.to_string()), "{e}");
     let e = h.frame_velocity(FrameId(usize::MAX)).unwrap_err().to_string();
@@ -331,8 +379,11 @@ fn a_standing_human_holds_its_standing_rest_posture() {
     let knee = [model.dof_index("r_knee_flex").unwrap(), model.dof_index("l_knee_flex").unwrap()];
     let (mut worst_posture, mut worst_hip, mut worst_limb): (Real, Real, Real) = (0.0, 0.0, 0.0);
     let mut worst_name = String::new();
+    let (r_com, mass) = h.center_of_mass();
+    let mut reaction = Force::zero();
     for _ in 0..1000 {
         let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G))).unwrap();
+        reaction = out.seat_reaction;
         for &d in &posture_dofs {
             let e = (out.q[d] - standing[d]).abs();
             if e > worst_posture {
@@ -356,13 +407,25 @@ fn a_standing_human_holds_its_standing_rest_posture() {
         q[hip[0]].to_degrees(),
         seated[hip[0]].to_degrees()
     );
-    // 1 deg: the posture PD (with the gravity feed-forward of the standing posture) holds the
-    // trunk to its reaction-time transient; the seated rest posture is 90 deg away at the hips.
+    // 1 deg: reset settles every filter on the seat at rest and the gravity feed-forward is
+    // RNEA at the standing q_ref, so a human built for this posture stays in it (the measured
+    // deviation is at rounding level); one whose controllers still aimed at the seated posture
+    // would swing its legs up by 90 deg at the hips and knees.
     assert!(worst_posture < 1f64.to_radians(), "{worst_name} left the standing posture by {} deg", worst_posture.to_degrees());
     assert!(worst_hip < 1f64.to_radians(), "hips and knees left the standing posture by {} deg", worst_hip.to_degrees());
     for d in hip {
         assert!(q[d].abs() < 1f64.to_radians() && (q[d] - seated[d]).abs() > 80f64.to_radians(), "hip flexion {} deg", q[d].to_degrees());
     }
+    // The seat carries the standing body's weight, whose centre of mass is lower and further
+    // back than the seated one's (legs hanging, not forward): [r_com × m g; m g] to rounding.
+    let w = G * mass;
+    assert!((reaction.linear - w).norm() < 1e-9 * mass * 9.81, "standing seat reaction {:?} N vs weight {w:?} N", reaction.linear);
+    assert!(
+        (reaction.angular - r_com.cross(&w)).norm() < 1e-9 * mass * 9.81,
+        "standing seat moment {:?} vs r_com × m g {:?}",
+        reaction.angular,
+        r_com.cross(&w)
+    );
     // The legs hang: the right foot is below the pelvis by about a leg length, not in front of it.
     let foot = h.frame_pose(h.human_model().limb(Limb::RightLeg).tip_frame).unwrap().translation;
     let hip_c = h.frame_pose("r_hip").unwrap().translation;
