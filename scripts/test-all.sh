@@ -6,6 +6,10 @@ cd "$(dirname "$0")/.."
 
 cargo test --workspace
 
+# A host that embeds only the human and the coupling builds without the study, figures, MCAP
+# and rapier features (no plotters, no mcap).
+cargo check -p dhm --lib --no-default-features --quiet
+
 venv=target/venv-test
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"

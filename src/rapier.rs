@@ -41,6 +41,8 @@
 //! back on the human through them: contact forces on kinematic bodies are not measured by
 //! rapier, and the human's only inputs from the world are the seat and the grips.
 
+pub use rapier3d_f64;
+
 use crate::cockpit::{FrameMotion, Grip, GripWrench};
 use crate::coupling::{Coupling, GripLink, Host};
 use dhm_core::spatial::{Force, Inertia, Motion, SpatialTransform};

@@ -87,7 +87,11 @@ fn smooth(x: f64) -> f64 {
 fn human_momentum(h: &Human, world_from_seat: &Isometry3<f64>, v_seat: &Vector3<f64>, w_seat: &Vector3<f64>) -> (Vector3<f64>, Vector3<f64>) {
     let model = h.model();
     let r_inv = world_from_seat.rotation.inverse();
-    let base = BaseMotion { world_from_base: SpatialTransform::from_isometry(world_from_seat), velocity: Motion::new(r_inv * w_seat, r_inv * v_seat), acceleration: Motion::zero() };
+    let base = BaseMotion {
+        world_from_base: SpatialTransform::from_isometry(world_from_seat),
+        velocity: Motion::new(r_inv * w_seat, r_inv * v_seat),
+        acceleration: Motion::zero(),
+    };
     let mut data = model.make_data();
     let (q, v): (DVec, DVec) = (h.q().into_owned(), h.v().into_owned());
     algo::forward_kinematics_vel(model, &mut data, &base, &q, &v).unwrap();
@@ -116,7 +120,8 @@ fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
     let pose = Isometry3::from_parts(Translation3::new(0.3, -0.2, 1.0), UnitQuaternion::from_euler_angles(0.1, -0.05, 0.3));
     let body = w.bodies.insert(RigidBodyBuilder::dynamic().pose(pose.into()).can_sleep(false));
     w.colliders.insert_with_parent(ColliderBuilder::cuboid(half.x, half.y, half.z).mass(m_b), body, &mut w.bodies);
-    let i_b = Matrix3::from_diagonal(&Vector3::new(half.y * half.y + half.z * half.z, half.x * half.x + half.z * half.z, half.x * half.x + half.y * half.y)) * (m_b / 3.0);
+    let i_b = Matrix3::from_diagonal(&Vector3::new(half.y * half.y + half.z * half.z, half.x * half.x + half.z * half.z, half.x * half.x + half.y * half.y))
+        * (m_b / 3.0);
     let mut human = Human::builtin().unwrap();
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
     let rest = rest_targets(&mut human, Vec3::zeros());
@@ -231,7 +236,8 @@ fn the_hand_holds_a_lever_against_its_spring_and_lets_it_go() {
     let angle = |w: &World| w.joints.get(jh).unwrap().data.as_revolute().unwrap().angle(w.bodies[ground].rotation(), w.bodies[lever].rotation());
     // Target: the handle turned by θ* about the pivot (about +y: the top moves forward, +x).
     let theta_star = 0.12;
-    let turn = Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta_star)) * Isometry3::translation(-pivot.x, -pivot.y, -pivot.z);
+    let turn = Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta_star))
+        * Isometry3::translation(-pivot.x, -pivot.y, -pivot.z);
     let seat_from_target = body_from_seat.inverse() * turn * world_from_hand;
     let mut targets = rest;
     targets[0] = Some(SpatialTransform::from_isometry(&seat_from_target));
@@ -311,4 +317,34 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     let e = c.step(&mut human, &mut w.bodies, DT, [None; 4], &[]).err().unwrap();
     assert!(matches!(e, RapierError::MissingBody { .. }) && e.to_string().contains("seat"), "{e}");
     assert!(*human.state() == state);
+}
+
+/// The person's segment colliders (kinematic capsules that follow the skeleton) are seen by the
+/// world: a ball dropped onto the right thigh comes to rest on it instead of falling through
+/// (the seat body has no collider of its own).
+#[test]
+fn a_ball_dropped_on_the_lap_rests_on_the_thigh() {
+    let mut w = World::new(Vector3::new(0.0, 0.0, -9.81));
+    let ground = w.bodies.insert(RigidBodyBuilder::fixed());
+    let mut human = Human::builtin().unwrap();
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    human.reset(&SeatMotion::at_rest(g));
+    let rest = rest_targets(&mut human, g);
+    human.reset(&SeatMotion::at_rest(g));
+    let body_from_seat = Isometry3::translation(0.0, 0.0, 0.5);
+    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity).unwrap();
+    c.add_segment_colliders(&human, &mut w.bodies, &mut w.colliders, 0.06).unwrap();
+    let thigh = human.model().body_id("r_thigh").unwrap();
+    let x = body_from_seat * human.kinematics().world_from_body[thigh.0].to_isometry();
+    let mid = x.transform_point(&(human.model().body(thigh).inertia.com).into()).coords;
+    let ball = w.bodies.insert(RigidBodyBuilder::dynamic().translation((mid + Vector3::new(0.0, 0.0, 0.3)).into()));
+    w.colliders.insert_with_parent(ColliderBuilder::ball(0.04).mass(0.5), ball, &mut w.bodies);
+    for _ in 0..1500 {
+        c.step(&mut human, &mut w.bodies, DT, rest, &[]).unwrap();
+        w.step();
+    }
+    let z = w.bodies[ball].translation().z;
+    println!("ball at z = {z:.3} m, thigh axis at {:.3} m", mid.z);
+    assert!(z > mid.z + 0.05 && z < mid.z + 0.15, "the ball rests on the thigh (z = {z}, thigh at {})", mid.z);
+    assert!(w.bodies[ball].linvel().length() < 0.05, "at rest");
 }

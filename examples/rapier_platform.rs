@@ -1,0 +1,598 @@
+//! A seated human on a sprung rapier platform that is hit by a bump, holding a lever.
+//!
+//! ```text
+//! cargo run --release --example rapier_platform
+//! ```
+//!
+//! # The world (rapier3d-f64, z up, gravity (0, 0, −9.81) m/s²)
+//! * `ground`: a kinematic, position-based slab whose top rises by a 1-cosine bump,
+//!   `z_g(t) = A/2 (1 − cos 2π (t − t₀)/T)` for `t₀ ≤ t ≤ t₀ + T` (A = 5 cm, T = 0.2 s, t₀ = 1 s);
+//! * `platform`: a dynamic 1.2 × 0.8 × 0.1 m box of 150 kg on a vertical prismatic joint to the
+//!   ground, whose force-based motor is the suspension's spring-damper. k and c are chosen for
+//!   1.5 Hz and ζ = 0.3 with the sprung mass m_s = platform + human + lever:
+//!   `k = m_s (2π f)²`, `c = 2 ζ √(k m_s)`;
+//! * `lever`: a dynamic 0.4 m, 1 kg capsule on a revolute joint (axis y: it tilts fore and aft)
+//!   to the platform, with a force-based return spring `motor_position(0, k_l, c_l)`. Its top,
+//!   the handle, is where the right hand's `r_grip` frame is at rest.
+//!
+//! # The human
+//! The built-in human in its seated rest posture, attached to the platform with
+//! [`RapierCoupling::attach`] on a seat whose height puts the soles on the platform's top. The
+//! right hand holds the handle ([`RapierCoupling::grip`], [`Grip::default`]). The left hand and
+//! the feet hold their rest tip poses (the tip poses of a first step at rest). The right hand's
+//! target is the handle's rest pose turned about the pivot by the lever's target angle, which
+//! rises smoothly from 0 to 10° forward over the first 0.5 s and is then held, so the arm holds
+//! the lever against its spring. The bump comes 0.5 s later.
+//!
+//! One coupled step is [`RapierCoupling::step`] followed by one rapier step with
+//! `IntegrationParameters::dt = dt` (dt = 1 ms, 5 s). Writes under `out/rapier_platform/`:
+//! `rapier_platform.csv` (every step) and `rapier_platform.mcap` (Foxglove: the world's bodies
+//! and the skeleton as a 3D scene under the root frame `world`, every CSV signal on `/signals`,
+//! the human's URDF attached).
+
+use dhm::cockpit::{Grip, GripWrench};
+use dhm::core::anthropometry::Limb;
+use dhm::core::spatial::{Force, SpatialTransform};
+use dhm::core::{urdf, Human, HumanOutputs, SeatMotion, StepInputs};
+use dhm::rapier::RapierCoupling;
+use dhm::record::{FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use rapier3d_f64::prelude::BroadPhaseBvh;
+use rapier3d_f64::prelude::{
+    CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters, IslandManager, MotorModel, MultibodyJointSet,
+    NarrowPhase, PhysicsPipeline, PrismaticJointBuilder, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
+};
+use std::collections::BTreeMap;
+use std::error::Error;
+use std::f64::consts::PI;
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Step (s).
+const DT: f64 = 1e-3;
+/// Simulated time (s).
+const DURATION_S: f64 = 5.0;
+/// Gravity, world frame (m/s²).
+const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+/// The bump: amplitude (m), duration (s), onset (s).
+const BUMP_M: f64 = 0.05;
+const BUMP_S: f64 = 0.2;
+const BUMP_T0_S: f64 = 1.0;
+/// Platform box edge lengths (m) and mass (kg).
+const PLATFORM_SIZE_M: [f64; 3] = [1.2, 0.8, 0.1];
+const PLATFORM_KG: f64 = 150.0;
+/// Suspension natural frequency (Hz) and damping ratio, with the human's mass included.
+const SUSPENSION_HZ: f64 = 1.5;
+const SUSPENSION_ZETA: f64 = 0.3;
+/// Gap between the ground's top and the platform's bottom with the spring unloaded (m).
+const UNLOADED_GAP_M: f64 = 0.4;
+/// Lever length (pivot to handle, m), mass (kg), capsule radius (m).
+const LEVER_M: f64 = 0.4;
+const LEVER_KG: f64 = 1.0;
+const LEVER_RADIUS_M: f64 = 0.015;
+/// The lever's return spring (N·m/rad) and damper (N·m·s/rad).
+const LEVER_K: f64 = 50.0;
+const LEVER_C: f64 = 1.0;
+/// The lever's target angle (rad, + = top forward) and the time it is ramped in over (s).
+const LEVER_PUSH_RAD: f64 = 10.0 * PI / 180.0;
+const LEVER_RAMP_S: f64 = 0.5;
+/// Where the pelvis sits on the platform, fore-aft (m, platform frame).
+const PELVIS_X_M: f64 = -0.25;
+/// Scene sampling period (s).
+const SCENE_PERIOD_S: f64 = 0.01;
+
+fn main() -> ExitCode {
+    match run() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+/// The ground's rise at time `t` (m): the 1-cosine bump.
+fn bump(t: f64) -> f64 {
+    let s = (t - BUMP_T0_S) / BUMP_S;
+    if (0.0..=1.0).contains(&s) {
+        0.5 * BUMP_M * (1.0 - (2.0 * PI * s).cos())
+    } else {
+        0.0
+    }
+}
+
+/// The lever's target angle at time `t` (rad): a smoothstep from 0 to [`LEVER_PUSH_RAD`].
+fn lever_target(t: f64) -> f64 {
+    let s = (t / LEVER_RAMP_S).clamp(0.0, 1.0);
+    LEVER_PUSH_RAD * s * s * (3.0 - 2.0 * s)
+}
+
+fn v_na(v: Vector) -> Vector3<f64> {
+    v.into()
+}
+
+/// The suspension's spring and damper for a sprung mass (N/m, N·s/m).
+fn suspension(sprung_kg: f64) -> (f64, f64) {
+    let w = 2.0 * PI * SUSPENSION_HZ;
+    let k = sprung_kg * w * w;
+    (k, 2.0 * SUSPENSION_ZETA * (k * sprung_kg).sqrt())
+}
+
+/// The rapier world: the sets, the pipeline and the three bodies with their joints.
+struct World {
+    gravity: Vector3<f64>,
+    params: IntegrationParameters,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: BroadPhaseBvh,
+    narrow_phase: NarrowPhase,
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    ground: RigidBodyHandle,
+    platform: RigidBodyHandle,
+    lever: RigidBodyHandle,
+    lever_joint: ImpulseJointHandle,
+    /// The ground body's origin at rest (world, m).
+    ground_z0: f64,
+    /// The platform's centre with the spring unloaded (world, m).
+    platform_z_unloaded: f64,
+    /// Suspension spring (N/m) and damper (N·s/m).
+    suspension: (f64, f64),
+    /// The lever's pivot in the platform frame (m).
+    pivot_in_platform: Vector3<f64>,
+}
+
+impl World {
+    /// The world with the platform where the suspension carries `sprung_kg` in gravity, the
+    /// lever's pivot at `pivot_in_platform`. The suspension is sized for `design_kg`.
+    fn new(design_kg: f64, sprung_kg: f64, pivot_in_platform: Vector3<f64>) -> World {
+        let gravity = Vector3::from(GRAVITY);
+        let mut params = IntegrationParameters::default();
+        params.dt = DT;
+        // Joints solved accurately under load (one PGS sweep per substep leaves a bias).
+        params.num_internal_pgs_iterations = 4;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        let mut impulse_joints = ImpulseJointSet::new();
+        let [lx, ly, lz] = PLATFORM_SIZE_M;
+        // Ground: a slab whose top is at z = 0 at rest.
+        let ground_z0 = -0.05;
+        let ground = bodies.insert(RigidBodyBuilder::kinematic_position_based().translation(Vector::new(0.0, 0.0, ground_z0)));
+        colliders.insert_with_parent(ColliderBuilder::cuboid(1.0, 0.7, 0.05), ground, &mut bodies);
+        // Platform on its suspension, placed at the static sag of the sprung mass.
+        let suspension = suspension(design_kg);
+        let platform_z_unloaded = UNLOADED_GAP_M + 0.5 * lz;
+        let sag = sprung_kg * gravity.z / suspension.0;
+        let platform = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, platform_z_unloaded + sag)).can_sleep(false));
+        colliders.insert_with_parent(ColliderBuilder::cuboid(0.5 * lx, 0.5 * ly, 0.5 * lz).mass(PLATFORM_KG), platform, &mut bodies);
+        let spring = PrismaticJointBuilder::new(Vector::Z)
+            .local_anchor1(Vector::new(0.0, 0.0, platform_z_unloaded - ground_z0))
+            .local_anchor2(Vector::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, suspension.0, suspension.1)
+            .build();
+        impulse_joints.insert(ground, platform, spring, true);
+        // Lever: body origin at the pivot, shaft along +z.
+        let pivot = Vector3::new(0.0, 0.0, platform_z_unloaded + sag) + pivot_in_platform;
+        let lever = bodies.insert(RigidBodyBuilder::dynamic().translation(pivot.into()).can_sleep(false));
+        colliders.insert_with_parent(
+            ColliderBuilder::capsule_from_endpoints(Vector::ZERO, Vector::new(0.0, 0.0, LEVER_M), LEVER_RADIUS_M).mass(LEVER_KG),
+            lever,
+            &mut bodies,
+        );
+        let hinge = RevoluteJointBuilder::new(Vector::Y)
+            .local_anchor1(pivot_in_platform.into())
+            .local_anchor2(Vector::ZERO)
+            .motor_model(MotorModel::ForceBased)
+            .motor_position(0.0, LEVER_K, LEVER_C)
+            .build();
+        let lever_joint = impulse_joints.insert(platform, lever, hinge, true);
+        World {
+            gravity,
+            params,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints,
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            ground,
+            platform,
+            lever,
+            lever_joint,
+            ground_z0,
+            platform_z_unloaded,
+            suspension,
+            pivot_in_platform,
+        }
+    }
+
+    /// Moves the ground to its pose at `t_end` and steps the world to it (one rapier step).
+    fn step(&mut self, t_end: f64) {
+        if let Some(g) = self.bodies.get_mut(self.ground) {
+            g.set_next_kinematic_translation(Vector::new(0.0, 0.0, self.ground_z0 + bump(t_end)));
+        }
+        self.pipeline.step(
+            self.gravity.into(),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            &mut self.ccd,
+            &(),
+            &(),
+        );
+    }
+
+    fn body(&self, h: RigidBodyHandle, what: &str) -> Result<&rapier3d_f64::prelude::RigidBody, String> {
+        self.bodies.get(h).ok_or_else(|| format!("rapier body '{what}' is missing"))
+    }
+
+    fn pose(&self, h: RigidBodyHandle, what: &str) -> Result<Isometry3<f64>, String> {
+        Ok((*self.body(h, what)?.position()).into())
+    }
+
+    /// The lever's angle about the pivot (rad, + = top forward) and its rate relative to the
+    /// platform (rad/s).
+    fn lever_angle(&self) -> Result<(f64, f64), String> {
+        let (p, l) = (self.body(self.platform, "platform")?, self.body(self.lever, "lever")?);
+        let joint = self.impulse_joints.get(self.lever_joint).ok_or("the lever's joint is missing")?;
+        let rev = joint.data.as_revolute().ok_or("the lever's joint is not revolute")?;
+        Ok((rev.angle(p.rotation(), l.rotation()), l.angvel().y - p.angvel().y))
+    }
+
+    /// The suspension's displacement from its unloaded length (m, + = extended).
+    fn deflection(&self) -> Result<f64, String> {
+        let (g, p) = (self.body(self.ground, "ground")?, self.body(self.platform, "platform")?);
+        Ok(p.translation().z - g.translation().z - (self.platform_z_unloaded - self.ground_z0))
+    }
+}
+
+/// Everything recorded at the start of one step, besides the human's outputs.
+struct Sample {
+    ground_z: f64,
+    platform_z: f64,
+    platform_vz: f64,
+    /// Backward difference of the platform's vertical velocity over the last step (m/s²).
+    platform_az: f64,
+    deflection: f64,
+    lever: f64,
+    lever_rate: f64,
+    lever_target: f64,
+    grip: GripWrench,
+    /// The grip's moment on the lever about its pivot, about the lever's axis (N·m).
+    grip_moment: f64,
+    seat_reaction: Force,
+}
+
+/// The recorded scalar channels, in CSV order (the right arm's joints follow them).
+const CHANNELS: &[(&str, fn(&Sample) -> f64)] = &[
+    ("ground_z_m", |s| s.ground_z),
+    ("platform_z_m", |s| s.platform_z),
+    ("platform_vz_mps", |s| s.platform_vz),
+    ("platform_az_mps2", |s| s.platform_az),
+    ("suspension_deflection_m", |s| s.deflection),
+    ("lever_angle_rad", |s| s.lever),
+    ("lever_rate_rad_s", |s| s.lever_rate),
+    ("lever_target_rad", |s| s.lever_target),
+    ("grip_force_x_N", |s| s.grip.force_on_hand.x),
+    ("grip_force_y_N", |s| s.grip.force_on_hand.y),
+    ("grip_force_z_N", |s| s.grip.force_on_hand.z),
+    ("grip_torque_x_Nm", |s| s.grip.torque_on_hand.x),
+    ("grip_torque_y_Nm", |s| s.grip.torque_on_hand.y),
+    ("grip_torque_z_Nm", |s| s.grip.torque_on_hand.z),
+    ("lever_grip_moment_Nm", |s| s.grip_moment),
+    ("seat_force_x_N", |s| s.seat_reaction.linear.x),
+    ("seat_force_y_N", |s| s.seat_reaction.linear.y),
+    ("seat_force_z_N", |s| s.seat_reaction.linear.z),
+    ("seat_torque_x_Nm", |s| s.seat_reaction.angular.x),
+    ("seat_torque_y_Nm", |s| s.seat_reaction.angular.y),
+    ("seat_torque_z_Nm", |s| s.seat_reaction.angular.z),
+];
+
+/// Per right-arm DOF: name suffix and value.
+const ARM_PARTS: &[(&str, fn(&HumanOutputs, usize) -> f64)] =
+    &[("q_rad", |o, d| o.q[d]), ("q_ref_rad", |o, d| o.q_ref[d]), ("tau_Nm", |o, d| o.tau[d]), ("util_1", |o, d| o.utilisation[d])];
+
+/// The scene: the world's bodies under `world`, the skeleton under `human_base` on the platform.
+fn scene(human: &Human, seat_top_in_platform: f64, platform_from_seat: &Isometry3<f64>) -> (Vec<FrameDef>, Vec<Primitive>) {
+    let model = human.model();
+    let fd = |n: &str, p: &str| FrameDef { name: n.into(), parent: p.into() };
+    let mut frames = vec![fd("ground", "world"), fd("platform", "world"), fd("lever", "world"), fd("human_base", "platform")];
+    for b in model.bodies() {
+        let parent = b.parent.map_or("human_base".to_string(), |p| model.bodies()[p.0].name.clone());
+        frames.push(fd(&b.name, &parent));
+    }
+    let [lx, ly, lz] = PLATFORM_SIZE_M;
+    let grey = [0.6, 0.6, 0.6, 1.0];
+    let wood = [0.35, 0.3, 0.25, 0.8];
+    let cube = |frame: &str, id: &str, centre: Vector3<f64>, size: Vector3<f64>, color: [f64; 4]| Primitive {
+        frame: frame.into(),
+        id: id.into(),
+        shape: Shape::Box { pose: Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity()), size },
+        color,
+    };
+    let seat_h = seat_top_in_platform - 0.5 * lz;
+    let seat_x = platform_from_seat.translation.x + 0.1;
+    let mut prims = vec![
+        cube("ground", "ground", Vector3::zeros(), Vector3::new(2.0, 1.4, 0.1), [0.4, 0.45, 0.4, 1.0]),
+        cube("platform", "platform", Vector3::zeros(), Vector3::new(lx, ly, lz), grey),
+        cube("platform", "seat", Vector3::new(seat_x, 0.0, 0.5 * lz + 0.5 * seat_h), Vector3::new(0.4, 0.4, seat_h), wood),
+        Primitive {
+            frame: "lever".into(),
+            id: "lever".into(),
+            shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, LEVER_M), radius: LEVER_RADIUS_M },
+            color: [0.2, 0.2, 0.2, 1.0],
+        },
+    ];
+    let skin = [0.85, 0.65, 0.5, 1.0];
+    for (i, b) in model.bodies().iter().enumerate() {
+        let children: Vec<Vector3<f64>> =
+            model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
+        let mut k = 0;
+        for c in &children {
+            if c.norm() > 1e-3 {
+                let shape = Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 };
+                prims.push(Primitive { frame: b.name.clone(), id: format!("{}_{k}", b.name), shape, color: skin });
+                k += 1;
+            }
+        }
+        if k == 0 && b.inertia.mass > 0.0 {
+            let r = (b.inertia.com.norm() * 0.8).clamp(0.03, 0.06);
+            let shape = Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r };
+            prims.push(Primitive { frame: b.name.clone(), id: format!("{}_0", b.name), shape, color: skin });
+        }
+    }
+    (frames, prims)
+}
+
+/// Peak |f(row)| over the rows with time in `[lo, hi]`, and its time.
+fn peak(rec: &Recorder, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
+    (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
+        let v = f(r).abs();
+        if v > best.0 {
+            (v, r[0])
+        } else {
+            best
+        }
+    })
+}
+
+/// Mean of f(row) over the rows with time in `[lo, hi]`.
+fn mean(rec: &Recorder, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> f64 {
+    let (s, n) = (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0usize), |(s, n), r| (s + f(r), n + 1));
+    s / n.max(1) as f64
+}
+
+fn run() -> Result<(), Box<dyn Error>> {
+    let out_dir = Path::new("out/rapier_platform");
+    let gravity = Vector3::from(GRAVITY);
+    let mut human = Human::builtin()?;
+    let m_human = human.model().total_mass();
+    // The rest tip poses: those of a first step at rest; then back to rest at t = 0.
+    let at_rest = SeatMotion::at_rest(gravity);
+    let rest_tips: Vec<SpatialTransform> = human.step(DT, &StepInputs::new(at_rest))?.limbs.iter().map(|l| l.tip_pose).collect();
+    human.reset(&at_rest);
+    let rest_target = |k: usize| rest_tips.get(k).copied().ok_or_else(|| format!("the human reports no tip pose for limb {k}"));
+
+    // The seat: soles on the platform's top, pelvis upright.
+    let lz = PLATFORM_SIZE_M[2];
+    let sole_z = human.frame_pose("r_sole")?.translation.z.min(human.frame_pose("l_sole")?.translation.z);
+    let platform_from_seat = Isometry3::translation(PELVIS_X_M, 0.0, 0.5 * lz - sole_z);
+    let seat_top_in_platform = platform_from_seat.translation.z - human.human_model().seat_to_hip_m;
+    // The lever's handle at the right hand's grip frame, its pivot LEVER_M below it.
+    let seat_from_grip = human.frame_pose("r_grip")?.to_isometry();
+    let grip_in_platform = (platform_from_seat * seat_from_grip).translation.vector;
+    let pivot_in_platform = grip_in_platform - Vector3::new(0.0, 0.0, LEVER_M);
+    let sprung_kg = PLATFORM_KG + m_human + LEVER_KG;
+    let mut world = World::new(sprung_kg, sprung_kg, pivot_in_platform);
+    let mut coupling = RapierCoupling::attach(&human, &mut world.bodies, &mut world.colliders, world.platform, platform_from_seat, gravity)?;
+    // The handle frame on the lever (body origin at the pivot, axes as the platform's at rest).
+    let lever_from_handle = Isometry3::from_parts(Translation3::new(0.0, 0.0, LEVER_M), seat_from_grip.rotation);
+    coupling.grip(&human, &world.bodies, "r_grip", world.lever, lever_from_handle, Grip::default())?;
+    // The right hand's target: the handle's rest pose turned about the pivot (seat axes are
+    // the platform's).
+    let pivot_in_seat = platform_from_seat.inverse_transform_point(&pivot_in_platform.into()).coords;
+    let right_target = |angle: f64| {
+        let turn = Isometry3::from_parts(Translation3::from(pivot_in_seat), UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle))
+            * Isometry3::from_parts(Translation3::from(-pivot_in_seat), UnitQuaternion::identity());
+        SpatialTransform::from_isometry(&(turn * seat_from_grip))
+    };
+
+    // Recording.
+    let arm_dofs = human.human_model().limb(Limb::RightArm).dofs;
+    let arm_names: Vec<String> = arm_dofs.iter().map(|&d| human.model().dof_joint(d).name.clone()).collect();
+    let mut names: Vec<String> = CHANNELS.iter().map(|(n, _)| n.to_string()).collect();
+    for dof in &arm_names {
+        names.extend(ARM_PARTS.iter().map(|(part, _)| format!("{dof}_{part}")));
+    }
+    let mut rec = Recorder::new(&names)?;
+    let n = (DURATION_S / DT).round() as usize;
+    rec.reserve(n);
+    let (frames, prims) = scene(&human, seat_top_in_platform, &platform_from_seat);
+    rec.set_scene(frames, prims)?;
+    let scene_every = ((SCENE_PERIOD_S / DT).round() as usize).max(1);
+    let mut row = Vec::with_capacity(names.len());
+    let mut poses = Vec::new();
+
+    println!(
+        "dhm {} — seated human ({m_human:.1} kg) on a {PLATFORM_KG} kg platform: suspension k = {:.0} N/m, c = {:.0} N·s/m \
+         ({SUSPENSION_HZ} Hz, ζ = {SUSPENSION_ZETA} with {sprung_kg:.1} kg sprung); lever k = {LEVER_K} N·m/rad; \
+         bump {:.0} mm over {BUMP_S} s at t = {BUMP_T0_S} s; {DURATION_S} s at dt = {DT} s",
+        env!("CARGO_PKG_VERSION"),
+        world.suspension.0,
+        world.suspension.1,
+        BUMP_M * 1e3
+    );
+    let mut last_vz = world.body(world.platform, "platform")?.linvel().z;
+    let t_wall = std::time::Instant::now();
+    for i in 0..n {
+        let t = i as f64 * DT;
+        let targets = [Some(right_target(lever_target(t))), Some(rest_target(1)?), Some(rest_target(2)?), Some(rest_target(3)?)];
+        // The world at t, before the coupled step changes its forces.
+        let (lever, lever_rate) = world.lever_angle()?;
+        let p = world.body(world.platform, "platform")?;
+        let (platform_z, platform_vz) = (p.translation().z, p.linvel().z);
+        let ground_z = world.body(world.ground, "ground")?.translation().z - world.ground_z0;
+        let deflection = world.deflection()?;
+        if i % scene_every == 0 {
+            poses.clear();
+            poses.push(world.pose(world.ground, "ground")?);
+            poses.push(world.pose(world.platform, "platform")?);
+            poses.push(world.pose(world.lever, "lever")?);
+            poses.push(platform_from_seat);
+            poses.extend(human.kinematics().parent_from_body.iter().map(|x| x.to_isometry()));
+            rec.push_scene(t, &poses)?;
+        }
+        let handle_in_seat = coupling.handle_motion(&world.bodies, 0)?.pose.translation.vector;
+        let out = coupling.step(&mut human, &mut world.bodies, DT, targets, &[])?;
+        let grip = *coupling.coupling.grip_wrenches().first().ok_or("the coupling has no grip")?;
+        let s = Sample {
+            ground_z,
+            platform_z,
+            platform_vz,
+            platform_az: (platform_vz - last_vz) / DT,
+            deflection,
+            lever,
+            lever_rate,
+            lever_target: lever_target(t),
+            grip,
+            grip_moment: ((handle_in_seat - pivot_in_seat).cross(&grip.force_on_stick) + grip.torque_on_stick).y,
+            seat_reaction: out.seat_reaction,
+        };
+        last_vz = platform_vz;
+        row.clear();
+        row.extend(CHANNELS.iter().map(|(_, f)| f(&s)));
+        for &d in &arm_dofs {
+            row.extend(ARM_PARTS.iter().map(|(_, f)| f(out, d)));
+        }
+        rec.push(t, &row)?;
+        world.step(t + DT);
+    }
+    let wall_s = t_wall.elapsed().as_secs_f64();
+
+    // Files.
+    rec.write_csv_file(out_dir.join("rapier_platform.csv"))?;
+    let mut metadata = BTreeMap::new();
+    metadata.insert(
+        "software".to_string(),
+        BTreeMap::from([("name".to_string(), "dhm".to_string()), ("version".to_string(), env!("CARGO_PKG_VERSION").to_string())]),
+    );
+    let kv = |k: &str, v: f64| (k.to_string(), format!("{v}"));
+    metadata.insert(
+        "setup".to_string(),
+        BTreeMap::from([
+            kv("dt_s", DT),
+            kv("platform_kg", PLATFORM_KG),
+            kv("human_kg", m_human),
+            kv("suspension_k_N_m", world.suspension.0),
+            kv("suspension_c_Ns_m", world.suspension.1),
+            kv("lever_k_Nm_rad", LEVER_K),
+            kv("lever_c_Nms_rad", LEVER_C),
+            kv("lever_push_rad", LEVER_PUSH_RAD),
+            kv("bump_m", BUMP_M),
+            kv("bump_s", BUMP_S),
+            kv("bump_t0_s", BUMP_T0_S),
+        ]),
+    );
+    let opts = McapOptions {
+        metadata,
+        attachments: vec![McapAttachment { name: "human.urdf".into(), media_type: "application/xml".into(), data: urdf::to_urdf(human.model()).into_bytes() }],
+        signal_every_n_rows: 1,
+        scene_update_period_s: 1.0,
+    };
+    rec.write_mcap_file(out_dir.join("rapier_platform.mcap"), &opts)?;
+
+    // Summary.
+    let c = |name: &str| rec.index_of(name).map(|j| j + 1);
+    let (z, az, lev, dfl) = (c("platform_z_m")?, c("platform_az_mps2")?, c("lever_angle_rad")?, c("suspension_deflection_m")?);
+    let (gx, gy, gz) = (c("grip_force_x_N")?, c("grip_force_y_N")?, c("grip_force_z_N")?);
+    let (sx, sy, sz) = (c("seat_force_x_N")?, c("seat_force_y_N")?, c("seat_force_z_N")?);
+    let all = (0.0, DURATION_S);
+    let pre = (BUMP_T0_S - 0.2, BUMP_T0_S - DT);
+    let after = (BUMP_T0_S, DURATION_S);
+    let end = (DURATION_S - 0.5, DURATION_S);
+    let z_pre = mean(&rec, pre.0, pre.1, |r| r[z]);
+    let lever_pre = mean(&rec, pre.0, pre.1, |r| r[lev]);
+    let norm3 = |r: &[f64], a: usize, b: usize, c: usize| (r[a] * r[a] + r[b] * r[b] + r[c] * r[c]).sqrt();
+    let (dz, t_dz) = peak(&rec, after.0, after.1, |r| r[z] - z_pre);
+    let (acc, t_acc) = peak(&rec, after.0, after.1, |r| r[az]);
+    let (dlev, t_dlev) = peak(&rec, after.0, after.1, |r| r[lev] - lever_pre);
+    let (fg, t_fg) = peak(&rec, all.0, all.1, |r| norm3(r, gx, gy, gz));
+    let fg_pre = mean(&rec, pre.0, pre.1, |r| norm3(r, gx, gy, gz));
+    let (fs, t_fs) = peak(&rec, all.0, all.1, |r| norm3(r, sx, sy, sz));
+    let fs_pre = mean(&rec, pre.0, pre.1, |r| norm3(r, sx, sy, sz));
+    let (mut util, mut t_util, mut util_joint) = (0.0, 0.0, String::new());
+    for name in &arm_names {
+        let j = c(&format!("{name}_util_1"))?;
+        let (u, tu) = peak(&rec, all.0, all.1, |r| r[j]);
+        if u > util {
+            (util, t_util, util_joint) = (u, tu, name.clone());
+        }
+    }
+    let rtf = DURATION_S / wall_s.max(1e-12);
+    println!("\n| quantity | value | at t [s] |");
+    println!("| --- | --- | --- |");
+    println!("| peak platform displacement from its pre-bump level | {:.1} mm | {t_dz:.3} |", dz * 1e3);
+    println!("| peak platform acceleration (t ≥ {BUMP_T0_S} s) | {acc:.2} m/s² ({:.2} g) | {t_acc:.3} |", acc / 9.81);
+    println!("| lever angle, steady (mean {:.1}–{:.1} s; target {:.1}°) | {:.2}° | |", pre.0, pre.1, LEVER_PUSH_RAD.to_degrees(), lever_pre.to_degrees());
+    println!("| lever angle, peak deviation from steady (t ≥ {BUMP_T0_S} s) | {:.2}° | {t_dlev:.3} |", dlev.to_degrees());
+    println!("| grip force, peak (steady {fg_pre:.1} N) | {fg:.1} N | {t_fg:.3} |");
+    println!("| seat reaction force, peak (steady {fs_pre:.1} N) | {fs:.1} N | {t_fs:.3} |");
+    println!("| right arm utilisation, peak ({util_joint}) | {:.1} % | {t_util:.3} |", util * 100.0);
+    println!("| wall time of the stepping loop ({n} steps) | {wall_s:.2} s | |");
+    println!("| real-time factor (simulated s / wall s) | {rtf:.1} | |");
+
+    // Physics checks.
+    let (k, _) = world.suspension;
+    let defl_end = mean(&rec, end.0, end.1, |r| r[dfl]);
+    let defl_pre = mean(&rec, pre.0, pre.1, |r| r[dfl]);
+    let g = -gravity.z;
+    let sag_ph = (PLATFORM_KG + m_human) * g / k;
+    let sag_all = sprung_kg * g / k;
+    println!("\nchecks:");
+    println!(
+        "  static sag: measured {:.3} mm ({:.1}–{:.1} s), {:.3} mm ({:.1}–{:.1} s); (m_platform + m_human) g / k = {:.3} mm, \
+         with the lever's {LEVER_KG} kg {:.3} mm",
+        -defl_pre * 1e3,
+        pre.0,
+        pre.1,
+        -defl_end * 1e3,
+        end.0,
+        end.1,
+        sag_ph * 1e3,
+        sag_all * 1e3
+    );
+    // The lever at rest: the grip's moment about the pivot and gravity's hold the spring.
+    let gm = c("lever_grip_moment_Nm")?;
+    let moment_grip = mean(&rec, pre.0, pre.1, |r| r[gm]);
+    let moment_gravity = LEVER_KG * g * 0.5 * LEVER_M * lever_pre.sin();
+    println!(
+        "  lever: steady {:.3}° against the target {:.1}°; spring k θ = {:.3} N·m; grip moment about the pivot {:.3} N·m + gravity {:.3} N·m \
+         = {:.3} N·m, so θ = {:.3}° by the spring law",
+        lever_pre.to_degrees(),
+        LEVER_PUSH_RAD.to_degrees(),
+        LEVER_K * lever_pre,
+        moment_grip,
+        moment_gravity,
+        moment_grip + moment_gravity,
+        ((moment_grip + moment_gravity) / LEVER_K).to_degrees()
+    );
+    let w_seat = mean(&rec, pre.0, pre.1, |r| r[sz]);
+    println!("  seat reaction z, steady: {w_seat:.1} N (the human's weight {:.1} N)", -m_human * g);
+    println!("\nwrote {}/rapier_platform.csv and rapier_platform.mcap", out_dir.display());
+    Ok(())
+}
