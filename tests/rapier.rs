@@ -14,66 +14,44 @@ use rapier3d_f64::prelude::*;
 
 const DT: f64 = 1e-3;
 
-/// A rapier world with the probe-verified set-up (ForceBased joints need 4 internal PGS
-/// iterations to hold a load to 1e-5).
-struct World {
-    gravity: Vector3<f64>,
-    params: IntegrationParameters,
-    pipeline: PhysicsPipeline,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
-}
-
-impl World {
-    fn new(gravity: Vector3<f64>) -> Self {
-        let mut params = IntegrationParameters::default();
-        params.dt = DT;
-        params.num_internal_pgs_iterations = 4;
-        World {
-            gravity,
-            params,
-            pipeline: PhysicsPipeline::new(),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies: RigidBodySet::new(),
-            colliders: ColliderSet::new(),
-            joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-        }
-    }
-    fn step(&mut self) {
-        self.pipeline.step(
-            self.gravity.into(),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
+/// rapier's own world bundle; ForceBased joints need 4 internal PGS iterations to hold a load
+/// to 1e-5 (1.8 % off with the default 1).
+fn world(gravity: Vector3<f64>) -> PhysicsWorld {
+    let mut w = PhysicsWorld::new();
+    w.gravity = gravity.into();
+    w.integration_parameters.dt = DT;
+    w.integration_parameters.num_internal_pgs_iterations = 4;
+    w
 }
 
 /// The tip poses of the rest posture (seat frame), from a first step on a seat at rest.
 fn rest_targets(h: &mut Human, g_seat: Vec3) -> [Option<SpatialTransform>; 4] {
     let out = h.step(DT, &StepInputs::new(SeatMotion::at_rest(g_seat))).unwrap();
     std::array::from_fn(|k| Some(out.limbs[k].tip_pose))
+}
+
+/// A world in gravity with the human seated 0.5 m above the origin of a fixed body (upright,
+/// world z up), at rest in its rest posture; `rest` are its tips' rest poses (seat frame).
+struct Seated {
+    w: PhysicsWorld,
+    ground: RigidBodyHandle,
+    human: Human,
+    rest: [Option<SpatialTransform>; 4],
+    body_from_seat: Isometry3<f64>,
+    c: RapierCoupling,
+}
+
+fn seated_on_fixed_ground() -> Seated {
+    let mut w = world(Vector3::new(0.0, 0.0, -9.81));
+    let ground = w.bodies.insert(RigidBodyBuilder::fixed());
+    let mut human = Human::builtin().unwrap();
+    let g = Vec3::new(0.0, 0.0, -9.81);
+    human.reset(&SeatMotion::at_rest(g));
+    let rest = rest_targets(&mut human, g);
+    human.reset(&SeatMotion::at_rest(g));
+    let body_from_seat = Isometry3::translation(0.0, 0.0, 0.5);
+    let c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity.into()).unwrap();
+    Seated { w, ground, human, rest, body_from_seat, c }
 }
 
 fn smooth(x: f64) -> f64 {
@@ -115,7 +93,7 @@ fn human_momentum(h: &Human, world_from_seat: &Isometry3<f64>, v_seat: &Vector3<
 /// balance by 100 %.
 #[test]
 fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
-    let mut w = World::new(Vector3::zeros());
+    let mut w = world(Vector3::zeros());
     let (m_b, half) = (40.0, Vector3::new(0.5, 0.3, 0.1));
     let pose = Isometry3::from_parts(Translation3::new(0.3, -0.2, 1.0), UnitQuaternion::from_euler_angles(0.1, -0.05, 0.3));
     let body = w.bodies.insert(RigidBodyBuilder::dynamic().pose(pose.into()).can_sleep(false));
@@ -173,12 +151,12 @@ fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
 /// gravity give the same state bit for bit.
 #[test]
 fn a_fixed_body_reproduces_the_plain_human_run_bit_for_bit() {
-    let mut w = World::new(Vector3::new(0.0, 0.0, -9.81));
+    let mut w = world(Vector3::new(0.0, 0.0, -9.81));
     let pose = Isometry3::from_parts(Translation3::new(1.0, 2.0, 0.5), UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7));
     let ground = w.bodies.insert(RigidBodyBuilder::fixed().pose(pose.into()));
     let body_from_seat = Isometry3::translation(0.0, 0.0, 0.4);
     let mut a = Human::builtin().unwrap();
-    let c0 = RapierCoupling::attach(&a, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity).unwrap();
+    let c0 = RapierCoupling::attach(&a, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity.into()).unwrap();
     let g_seat = c0.gravity_in_seat(&w.bodies).unwrap();
     let mut c = c0;
     a.reset(&SeatMotion::at_rest(g_seat));
@@ -208,15 +186,7 @@ fn a_fixed_body_reproduces_the_plain_human_run_bit_for_bit() {
 /// linearisation of the weight's torque is 0.2 % at 0.12 rad; measured 0.3 %).
 #[test]
 fn the_hand_holds_a_lever_against_its_spring_and_lets_it_go() {
-    let mut w = World::new(Vector3::new(0.0, 0.0, -9.81));
-    let ground = w.bodies.insert(RigidBodyBuilder::fixed());
-    let mut human = Human::builtin().unwrap();
-    let g = Vec3::new(0.0, 0.0, -9.81);
-    human.reset(&SeatMotion::at_rest(g));
-    let rest = rest_targets(&mut human, g);
-    human.reset(&SeatMotion::at_rest(g));
-    let body_from_seat = Isometry3::translation(0.0, 0.0, 0.5);
-    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity).unwrap();
+    let Seated { mut w, ground, mut human, rest, body_from_seat, mut c } = seated_on_fixed_ground();
     // The lever's top at the resting hand's grip frame; its pivot 0.35 m below.
     let (len, m, k, damping) = (0.35, 0.5, 8.0, 0.3);
     let world_from_hand = body_from_seat * rest[0].unwrap().to_isometry();
@@ -230,10 +200,10 @@ fn the_hand_holds_a_lever_against_its_spring_and_lets_it_go() {
         .motor_model(MotorModel::ForceBased)
         .motor_position(0.0, k, damping)
         .build();
-    let jh = w.joints.insert(ground, lever, joint, true);
+    let jh = w.impulse_joints.insert(ground, lever, joint, true);
     let body_from_handle = Isometry3::from_parts(Translation3::new(0.0, 0.0, len / 2.0), world_from_hand.rotation);
     let link = c.grip(&human, &w.bodies, "r_grip", lever, body_from_handle, Grip::default()).unwrap();
-    let angle = |w: &World| w.joints.get(jh).unwrap().data.as_revolute().unwrap().angle(w.bodies[ground].rotation(), w.bodies[lever].rotation());
+    let angle = |w: &PhysicsWorld| w.impulse_joints.get(jh).unwrap().data.as_revolute().unwrap().angle(w.bodies[ground].rotation(), w.bodies[lever].rotation());
     // Target: the handle turned by θ* about the pivot (about +y: the top moves forward, +x).
     let theta_star = 0.12;
     let turn = Isometry3::from_parts(Translation3::from(pivot), UnitQuaternion::from_axis_angle(&Vector3::y_axis(), theta_star))
@@ -278,7 +248,7 @@ fn the_hand_holds_a_lever_against_its_spring_and_lets_it_go() {
 /// is changed.
 #[test]
 fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
-    let mut w = World::new(Vector3::new(0.0, 0.0, -9.81));
+    let mut w = world(Vector3::new(0.0, 0.0, -9.81));
     let platform = w.bodies.insert(RigidBodyBuilder::dynamic().can_sleep(false));
     w.colliders.insert_with_parent(ColliderBuilder::cuboid(0.5, 0.5, 0.05).mass(100.0), platform, &mut w.bodies);
     let handle = w.bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.4, -0.1, 0.6)));
@@ -286,9 +256,9 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     let mut human = Human::builtin().unwrap();
     let seat = Isometry3::translation(0.0, 0.0, 0.05);
     let nan = Isometry3::translation(f64::NAN, 0.0, 0.0);
-    let e = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, nan, w.gravity).err().unwrap();
+    let e = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, nan, w.gravity.into()).err().unwrap();
     assert!(matches!(e, RapierError::NonFinite { .. }) && e.to_string().contains("seat pose"), "{e}");
-    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity).unwrap();
+    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity.into()).unwrap();
     let e = c.grip(&human, &w.bodies, "r_gripp", handle, Isometry3::identity(), Grip::default()).err().unwrap();
     assert!(matches!(e, RapierError::Human(HumanError::Model(_))) && e.to_string().contains("r_gripp"), "{e}");
     let e = c.grip(&human, &w.bodies, "r_grip", handle, nan, Grip::default()).err().unwrap();
@@ -301,19 +271,19 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     // The handle's body leaves the world: the next step names it and changes nothing.
     let state = human.state().clone();
     let force = w.bodies[platform].user_force();
-    w.bodies.remove(handle, &mut w.islands, &mut w.colliders, &mut w.joints, &mut w.multibody_joints, &mut w.soft_bodies, true);
+    w.remove_body(handle);
     let e = c.step(&mut human, &mut w.bodies, DT, [None; 4], &[]).err().unwrap();
     assert!(matches!(e, RapierError::MissingBody { .. }) && e.to_string().contains("handle 0"), "{e}");
     assert!(*human.state() == state, "the human was stepped");
     assert!(w.bodies[platform].user_force() == force, "the seat body was pushed");
     // A step that the human rejects (a non-finite target) leaves the world alone too.
-    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity).unwrap();
+    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity.into()).unwrap();
     let bad = SpatialTransform::from_translation(Vec3::new(f64::NAN, 0.0, 0.0));
     let e = c.step(&mut human, &mut w.bodies, DT, [Some(bad), None, None, None], &[]).err().unwrap();
     assert!(matches!(e, RapierError::Human(HumanError::NonFinite { .. })), "{e}");
     assert!(*human.state() == state && w.bodies[platform].user_force() == force);
     // The seat's body gone.
-    w.bodies.remove(platform, &mut w.islands, &mut w.colliders, &mut w.joints, &mut w.multibody_joints, &mut w.soft_bodies, true);
+    w.remove_body(platform);
     let e = c.step(&mut human, &mut w.bodies, DT, [None; 4], &[]).err().unwrap();
     assert!(matches!(e, RapierError::MissingBody { .. }) && e.to_string().contains("seat"), "{e}");
     assert!(*human.state() == state);
@@ -324,15 +294,7 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
 /// (the seat body has no collider of its own).
 #[test]
 fn a_ball_dropped_on_the_lap_rests_on_the_thigh() {
-    let mut w = World::new(Vector3::new(0.0, 0.0, -9.81));
-    let ground = w.bodies.insert(RigidBodyBuilder::fixed());
-    let mut human = Human::builtin().unwrap();
-    let g = Vec3::new(0.0, 0.0, -9.81);
-    human.reset(&SeatMotion::at_rest(g));
-    let rest = rest_targets(&mut human, g);
-    human.reset(&SeatMotion::at_rest(g));
-    let body_from_seat = Isometry3::translation(0.0, 0.0, 0.5);
-    let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, ground, body_from_seat, w.gravity).unwrap();
+    let Seated { mut w, mut human, rest, body_from_seat, mut c, .. } = seated_on_fixed_ground();
     c.add_segment_colliders(&human, &mut w.bodies, &mut w.colliders, 0.06).unwrap();
     let thigh = human.model().body_id("r_thigh").unwrap();
     let x = body_from_seat * human.kinematics().world_from_body[thigh.0].to_isometry();
