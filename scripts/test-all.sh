@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Every test of the project: the Rust workspace, then the pilot study's MCAP logs (written by
-# tests/pilot_gust.rs) read back with an independent reader, Python's `mcap` package.
+# Every test of the project: the Rust workspace; the embed-only build; the pilot study's MCAP logs
+# (written by tests/pilot_gust.rs) read back with an independent reader, Python's `mcap`; then
+# the Python module built once with maturin into the test venv and its pytest suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-cargo test --workspace
+# The Python module is built (once, in release) by maturin below, not by cargo test.
+cargo test --workspace --exclude dhm-py
 
 # A host that embeds only the human and the coupling builds without the study, figures, MCAP
 # and rapier features (no plotters, no mcap).
@@ -13,8 +15,12 @@ cargo check -p dhm --lib --no-default-features --quiet
 venv=target/venv-test
 if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
-    "$venv/bin/pip" install --quiet --disable-pip-version-check "mcap==1.3.1"
 fi
+# mcap: the independent MCAP reader; maturin builds the module; pin (Pinocchio) is the
+# independent reference of the algorithm tests; dask/distributed, pandas and mypy serve the
+# Python tests of their features.
+"$venv/bin/pip" install --quiet --disable-pip-version-check "mcap==1.3.1" "maturin>=1.9,<2" "numpy>=2.0,<3" "pytest>=8" \
+    "pandas>=2" "dask[distributed]>=2024.1" "pin>=3" "mypy>=1.10"
 logs=(target/test-out/pilot_gust/*.mcap)
 if [ ! -e "${logs[0]}" ]; then
     echo "test-all: no MCAP logs under target/test-out/pilot_gust (tests/pilot_gust.rs writes them)" >&2
@@ -31,3 +37,9 @@ for f in "${logs[@]}"; do
 done
 echo "check_mcap: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
+
+# The Python module: one release build, installed into the venv, then its tests.
+rm -rf target/wheels
+"$venv/bin/maturin" build --release --quiet -m crates/dhm-py/Cargo.toml -o target/wheels -i "$venv/bin/python"
+"$venv/bin/pip" install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/dhm-*.whl
+(cd crates/dhm-py && "../../$venv/bin/python" -m pytest -q tests)
