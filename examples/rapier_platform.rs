@@ -37,10 +37,10 @@ use dhm::core::{urdf, Human, HumanOutputs, SeatMotion, StepInputs};
 use dhm::rapier::RapierCoupling;
 use dhm::record::{FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use rapier3d_f64::prelude::BroadPhaseBvh;
 use rapier3d_f64::prelude::{
-    CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters, IslandManager, MotorModel, MultibodyJointSet,
-    NarrowPhase, PhysicsPipeline, PrismaticJointBuilder, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet, Vector,
+    BroadPhaseBvh, CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters, IslandManager, MotorModel,
+    MultibodyJointSet, NarrowPhase, PhysicsPipeline, PrismaticJointBuilder, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet,
+    Vector,
 };
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -107,10 +107,6 @@ fn lever_target(t: f64) -> f64 {
     LEVER_PUSH_RAD * s * s * (3.0 - 2.0 * s)
 }
 
-fn v_na(v: Vector) -> Vector3<f64> {
-    v.into()
-}
-
 /// The suspension's spring and damper for a sprung mass (N/m, N·s/m).
 fn suspension(sprung_kg: f64) -> (f64, f64) {
     let w = 2.0 * PI * SUSPENSION_HZ;
@@ -142,19 +138,15 @@ struct World {
     platform_z_unloaded: f64,
     /// Suspension spring (N/m) and damper (N·s/m).
     suspension: (f64, f64),
-    /// The lever's pivot in the platform frame (m).
-    pivot_in_platform: Vector3<f64>,
 }
 
 impl World {
-    /// The world with the platform where the suspension carries `sprung_kg` in gravity, the
-    /// lever's pivot at `pivot_in_platform`. The suspension is sized for `design_kg`.
-    fn new(design_kg: f64, sprung_kg: f64, pivot_in_platform: Vector3<f64>) -> World {
+    /// The world with the suspension sized for `sprung_kg` and the platform where it carries
+    /// that mass at rest, the lever's pivot at `pivot_in_platform`.
+    fn new(sprung_kg: f64, pivot_in_platform: Vector3<f64>) -> World {
         let gravity = Vector3::from(GRAVITY);
-        let mut params = IntegrationParameters::default();
-        params.dt = DT;
         // Joints solved accurately under load (one PGS sweep per substep leaves a bias).
-        params.num_internal_pgs_iterations = 4;
+        let params = IntegrationParameters { dt: DT, num_internal_pgs_iterations: 4, ..Default::default() };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let mut impulse_joints = ImpulseJointSet::new();
@@ -164,7 +156,7 @@ impl World {
         let ground = bodies.insert(RigidBodyBuilder::kinematic_position_based().translation(Vector::new(0.0, 0.0, ground_z0)));
         colliders.insert_with_parent(ColliderBuilder::cuboid(1.0, 0.7, 0.05), ground, &mut bodies);
         // Platform on its suspension, placed at the static sag of the sprung mass.
-        let suspension = suspension(design_kg);
+        let suspension = suspension(sprung_kg);
         let platform_z_unloaded = UNLOADED_GAP_M + 0.5 * lz;
         let sag = sprung_kg * gravity.z / suspension.0;
         let platform = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, platform_z_unloaded + sag)).can_sleep(false));
@@ -211,7 +203,6 @@ impl World {
             ground_z0,
             platform_z_unloaded,
             suspension,
-            pivot_in_platform,
         }
     }
 
@@ -278,8 +269,11 @@ struct Sample {
     seat_reaction: Force,
 }
 
+/// A recorded channel: its name (with the unit suffix) and its value.
+type Channel = (&'static str, fn(&Sample) -> f64);
+
 /// The recorded scalar channels, in CSV order (the right arm's joints follow them).
-const CHANNELS: &[(&str, fn(&Sample) -> f64)] = &[
+const CHANNELS: &[Channel] = &[
     ("ground_z_m", |s| s.ground_z),
     ("platform_z_m", |s| s.platform_z),
     ("platform_vz_mps", |s| s.platform_vz),
@@ -303,12 +297,16 @@ const CHANNELS: &[(&str, fn(&Sample) -> f64)] = &[
     ("seat_torque_z_Nm", |s| s.seat_reaction.angular.z),
 ];
 
-/// Per right-arm DOF: name suffix and value.
-const ARM_PARTS: &[(&str, fn(&HumanOutputs, usize) -> f64)] =
-    &[("q_rad", |o, d| o.q[d]), ("q_ref_rad", |o, d| o.q_ref[d]), ("tau_Nm", |o, d| o.tau[d]), ("util_1", |o, d| o.utilisation[d])];
+/// A part of a right-arm DOF's channels: name suffix and value of DOF `d`.
+type ArmPart = (&'static str, fn(&HumanOutputs, usize) -> f64);
 
-/// The scene: the world's bodies under `world`, the skeleton under `human_base` on the platform.
-fn scene(human: &Human, seat_top_in_platform: f64, platform_from_seat: &Isometry3<f64>) -> (Vec<FrameDef>, Vec<Primitive>) {
+/// Per right-arm DOF, in this order: q, q_ref, τ, utilisation.
+const ARM_PARTS: &[ArmPart] = &[("q_rad", |o, d| o.q[d]), ("q_ref_rad", |o, d| o.q_ref[d]), ("tau_Nm", |o, d| o.tau[d]), ("util_1", |o, d| o.utilisation[d])];
+
+/// The scene: the world's bodies under `world`, the skeleton under `human_base` on the platform;
+/// boxes for the ground, the platform, the seat (up to the seat frame's origin, the seat plane)
+/// and the lever's mount (up to the pivot), capsules for the lever and the segments.
+fn scene(human: &Human, platform_from_seat: &Isometry3<f64>, pivot_in_platform: &Vector3<f64>) -> (Vec<FrameDef>, Vec<Primitive>) {
     let model = human.model();
     let fd = |n: &str, p: &str| FrameDef { name: n.into(), parent: p.into() };
     let mut frames = vec![fd("ground", "world"), fd("platform", "world"), fd("lever", "world"), fd("human_base", "platform")];
@@ -325,12 +323,20 @@ fn scene(human: &Human, seat_top_in_platform: f64, platform_from_seat: &Isometry
         shape: Shape::Box { pose: Isometry3::from_parts(Translation3::from(centre), UnitQuaternion::identity()), size },
         color,
     };
-    let seat_h = seat_top_in_platform - 0.5 * lz;
+    let seat_h = platform_from_seat.translation.z - 0.5 * lz;
     let seat_x = platform_from_seat.translation.x + 0.1;
+    let mount_h = pivot_in_platform.z - 0.5 * lz;
     let mut prims = vec![
         cube("ground", "ground", Vector3::zeros(), Vector3::new(2.0, 1.4, 0.1), [0.4, 0.45, 0.4, 1.0]),
         cube("platform", "platform", Vector3::zeros(), Vector3::new(lx, ly, lz), grey),
         cube("platform", "seat", Vector3::new(seat_x, 0.0, 0.5 * lz + 0.5 * seat_h), Vector3::new(0.4, 0.4, seat_h), wood),
+        cube(
+            "platform",
+            "lever_mount",
+            Vector3::new(pivot_in_platform.x, pivot_in_platform.y, 0.5 * lz + 0.5 * mount_h),
+            Vector3::new(0.05, 0.05, mount_h),
+            grey,
+        ),
         Primitive {
             frame: "lever".into(),
             id: "lever".into(),
@@ -392,13 +398,12 @@ fn run() -> Result<(), Box<dyn Error>> {
     let lz = PLATFORM_SIZE_M[2];
     let sole_z = human.frame_pose("r_sole")?.translation.z.min(human.frame_pose("l_sole")?.translation.z);
     let platform_from_seat = Isometry3::translation(PELVIS_X_M, 0.0, 0.5 * lz - sole_z);
-    let seat_top_in_platform = platform_from_seat.translation.z - human.human_model().seat_to_hip_m;
     // The lever's handle at the right hand's grip frame, its pivot LEVER_M below it.
     let seat_from_grip = human.frame_pose("r_grip")?.to_isometry();
     let grip_in_platform = (platform_from_seat * seat_from_grip).translation.vector;
     let pivot_in_platform = grip_in_platform - Vector3::new(0.0, 0.0, LEVER_M);
     let sprung_kg = PLATFORM_KG + m_human + LEVER_KG;
-    let mut world = World::new(sprung_kg, sprung_kg, pivot_in_platform);
+    let mut world = World::new(sprung_kg, pivot_in_platform);
     let mut coupling = RapierCoupling::attach(&human, &mut world.bodies, &mut world.colliders, world.platform, platform_from_seat, gravity)?;
     // The handle frame on the lever (body origin at the pivot, axes as the platform's at rest).
     let lever_from_handle = Isometry3::from_parts(Translation3::new(0.0, 0.0, LEVER_M), seat_from_grip.rotation);
@@ -422,7 +427,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut rec = Recorder::new(&names)?;
     let n = (DURATION_S / DT).round() as usize;
     rec.reserve(n);
-    let (frames, prims) = scene(&human, seat_top_in_platform, &platform_from_seat);
+    let (frames, prims) = scene(&human, &platform_from_seat, &pivot_in_platform);
     rec.set_scene(frames, prims)?;
     let scene_every = ((SCENE_PERIOD_S / DT).round() as usize).max(1);
     let mut row = Vec::with_capacity(names.len());
@@ -493,8 +498,9 @@ fn run() -> Result<(), Box<dyn Error>> {
     );
     let kv = |k: &str, v: f64| (k.to_string(), format!("{v}"));
     metadata.insert(
-        "setup".to_string(),
+        "scenario".to_string(),
         BTreeMap::from([
+            ("name".to_string(), "rapier_platform".to_string()),
             kv("dt_s", DT),
             kv("platform_kg", PLATFORM_KG),
             kv("human_kg", m_human),
@@ -590,6 +596,14 @@ fn run() -> Result<(), Box<dyn Error>> {
         moment_gravity,
         moment_grip + moment_gravity,
         ((moment_grip + moment_gravity) / LEVER_K).to_degrees()
+    );
+    // The shortfall from the target: the grip spring's stretch under the steady grip force.
+    let stretch = fg_pre / Grip::default().params.translational_stiffness_n_per_m;
+    println!(
+        "  lever shortfall {:.3}° = {:.3} mm at the handle; the grip spring's stretch under the steady grip force, F / k_t = {:.3} mm",
+        (LEVER_PUSH_RAD - lever_pre).to_degrees(),
+        (LEVER_PUSH_RAD - lever_pre) * LEVER_M * 1e3,
+        stretch * 1e3
     );
     let w_seat = mean(&rec, pre.0, pre.1, |r| r[sz]);
     println!("  seat reaction z, steady: {w_seat:.1} N (the human's weight {:.1} N)", -m_human * g);

@@ -119,6 +119,7 @@ fn velocity_at(rb: &RigidBody, p_world: &Vector3<f64>) -> Vector3<f64> {
 
 /// The rapier side of the coupling: the seat body, the handles, the rigid load, the seat-motion
 /// estimate and what was applied.
+#[derive(Debug, Clone)]
 struct RapierSide {
     seat_body: RigidBodyHandle,
     body_from_seat: Isometry3<f64>,
@@ -128,6 +129,8 @@ struct RapierSide {
     rigid_load: Inertia,
     /// Seat origin velocity and seat body angular velocity (world) at the start of the last step.
     last_velocity: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The seat's motion the human was given in the last step.
+    last_seat: Option<SeatMotion>,
     /// What this coupling added to each body last step: (body, force, torque about its centre
     /// of mass), world frame.
     applied: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)>,
@@ -190,7 +193,8 @@ impl RapierSide {
 }
 
 /// The human's pelvis on a rapier body and its hands or feet on others: the [`Coupling`] with
-/// a rapier world as the host (module doc).
+/// a rapier world as the host (module doc). `Clone` snapshots it with the world's sets.
+#[derive(Debug, Clone)]
 pub struct RapierCoupling {
     /// The grip links (limb, grasp, spring-damper, engagement), handle k = link k.
     pub coupling: Coupling,
@@ -300,7 +304,7 @@ impl RapierCoupling {
             .mass_properties(mprops)
             .build();
         let load_collider = colliders.insert_with_parent(carrier, seat_body, bodies);
-        let side = RapierSide { seat_body, body_from_seat, gravity, handles: Vec::new(), rigid_load, last_velocity: None, applied: Vec::new() };
+        let side = RapierSide { seat_body, body_from_seat, gravity, handles: Vec::new(), rigid_load, last_velocity: None, last_seat: None, applied: Vec::new() };
         Ok(Self { coupling: Coupling::default(), side, load_collider, segments: Vec::new() })
     }
 
@@ -332,6 +336,10 @@ impl RapierCoupling {
     /// Gravity in seat axes now [m/s²] (a seat at rest: `SeatMotion::at_rest` of it).
     pub fn gravity_in_seat(&self, bodies: &RigidBodySet) -> Result<Vector3<f64>, RapierError> {
         Ok(self.side.world_from_seat(bodies)?.rotation.inverse() * self.side.gravity)
+    }
+    /// The seat's motion the human was given in the last step (`None` before the first).
+    pub fn last_seat_motion(&self) -> Option<SeatMotion> {
+        self.side.last_seat
     }
     /// Handle `index`'s pose and velocity relative to the seat, seat axes, now.
     pub fn handle_motion(&self, bodies: &RigidBodySet, index: usize) -> Result<FrameMotion, RapierError> {
@@ -404,6 +412,7 @@ impl RapierCoupling {
         let mut host = RapierHost { bodies, side: &mut self.side, seat };
         self.coupling.step(human, &mut host, dt, targets, wrenches)?;
         self.side.last_velocity = Some(velocity);
+        self.side.last_seat = Some(seat);
         // The person's colliders follow the skeleton (at the seat's pose at the start of the step).
         if !self.segments.is_empty() {
             let world_from_seat = self.side.world_from_seat(bodies)?;
