@@ -52,7 +52,7 @@ use crate::coupling::{frame_motion, Coupling, GripLink, Host};
 use crate::frames;
 use crate::pilot::{RollController, StickReference};
 use crate::record::{FrameDef, Primitive, RecordError, Shape};
-use crate::scenario::{Condition, FeedForwardWrench, Integrator as ScenarioIntegrator, Scenario, ScenarioError};
+use crate::scenario::{Condition, FeedForwardWrench, Scenario, ScenarioError};
 use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Trim, Wind};
 use dhm_core::algo;
 use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
@@ -325,11 +325,7 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
         Some(p) => BodyData::from_file(p)?,
         None => BodyData::builtin_male()?,
     };
-    let sex = match scenario.pilot.sex {
-        crate::scenario::Sex::Male => dhm_core::Sex::Male,
-        crate::scenario::Sex::Female => dhm_core::Sex::Female,
-    };
-    let subject = Subject { stature_m: scenario.pilot.stature_m, mass_kg: scenario.pilot.mass_kg, sex };
+    let subject = Subject { stature_m: scenario.pilot.stature_m, mass_kg: scenario.pilot.mass_kg, sex: scenario.pilot.sex };
     let hm = HumanModel::build(&data, &subject)?;
     let mut table = data.control.clone();
     for (k, v) in &scenario.pilot.overrides {
@@ -346,10 +342,7 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
     };
     let mut human = Human::new(hm, params, ik)?;
     human.set_ik_every(u64::from(scenario.ik_every_n_steps));
-    human.set_integrator(match scenario.integrator {
-        ScenarioIntegrator::Rk4 => dhm_core::Integrator::Rk4,
-        ScenarioIntegrator::SemiImplicitEuler => dhm_core::Integrator::SemiImplicitEuler,
-    });
+    human.set_integrator(scenario.integrator);
     Ok(human)
 }
 

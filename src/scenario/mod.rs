@@ -77,15 +77,8 @@ impl FileRef {
     }
 }
 
-/// Biological sex of the subject (selects the de Leva table).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Sex {
-    /// Male.
-    Male,
-    /// Female.
-    Female,
-}
+/// The subject's sex and the human's integrator are the core's own types.
+pub use dhm_core::{Integrator, Sex};
 
 /// The pilot: subject and parameter overrides.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -171,16 +164,6 @@ impl Default for GustSpec {
     fn default() -> Self {
         Self { amplitude_mps: 28.0, onset_s: 0.5, duration_s: 0.5, direction: [0.0, 1.0, 1.0], frame: GustFrameSpec::BodyFrozenAtOnset }
     }
-}
-
-/// The integrator of the coupled state.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Integrator {
-    /// Classical fourth-order Runge–Kutta.
-    Rk4,
-    /// Semi-implicit (symplectic) Euler.
-    SemiImplicitEuler,
 }
 
 /// One pilot condition.
