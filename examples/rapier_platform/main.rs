@@ -17,67 +17,42 @@
 //!
 //! # The human
 //! The built-in human in its seated rest posture, attached to the platform with
-//! [`RapierCoupling::attach`] on a seat whose height puts the soles on the platform's top. The
-//! right hand holds the handle ([`RapierCoupling::grip`], [`Grip::default`]). The left hand and
-//! the feet hold their rest tip poses (the tip poses of a first step at rest). The right hand's
-//! target is the handle's rest pose turned about the pivot by the lever's target angle, which
-//! rises smoothly from 0 to 10° forward over the first 0.5 s and is then held, so the arm holds
-//! the lever against its spring. The bump comes 0.5 s later.
+//! [`RapierCoupling::attach`](dhm::rapier::RapierCoupling::attach) on a seat whose height puts the
+//! soles on the platform's top. The right hand holds the handle
+//! ([`RapierCoupling::grip`](dhm::rapier::RapierCoupling::grip), [`Grip::default`]). The left hand
+//! and the feet hold their rest tip poses (the tip poses of a first step at rest). The right
+//! hand's target is the handle's rest pose turned about the pivot by the lever's target angle,
+//! which rises smoothly from 0 to 10° forward over the first 0.5 s and is then held, so the arm
+//! holds the lever against its spring. The bump comes 0.5 s later.
 //!
-//! One coupled step is [`RapierCoupling::step`] followed by one rapier step with
-//! `IntegrationParameters::dt = dt` (dt = 1 ms, 5 s). Writes under `out/rapier_platform/`:
-//! `rapier_platform.csv` (every step) and `rapier_platform.mcap` (Foxglove: the world's bodies
-//! and the skeleton as a 3D scene under the root frame `world`, every CSV signal on `/signals`,
-//! the human's URDF attached).
+//! One coupled step is [`RapierCoupling::step`](dhm::rapier::RapierCoupling::step) followed by one
+//! rapier step (`PhysicsWorld::step`, `IntegrationParameters::dt = dt`; dt = 1 ms, 5 s). Writes
+//! under `out/rapier_platform/`: `rapier_platform.csv` (every step) and `rapier_platform.mcap`
+//! (Foxglove: the world's bodies and the skeleton as a 3D scene under the root frame `world`,
+//! every CSV signal on `/signals`, the human's URDF attached).
+//!
+//! The world (rapier's `PhysicsWorld` with the three bodies) and the seated human's set-up are in
+//! `world.rs`, shared with `benches/rapier.rs`.
+
+mod world;
 
 use dhm::cockpit::{Grip, GripWrench};
 use dhm::core::anthropometry::Limb;
-use dhm::core::spatial::{Force, SpatialTransform};
-use dhm::core::{urdf, Human, HumanOutputs, SeatMotion, StepInputs};
-use dhm::rapier::RapierCoupling;
+use dhm::core::spatial::Force;
+use dhm::core::{urdf, Human, HumanOutputs};
 use dhm::record::{FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
-use rapier3d_f64::prelude::{
-    BroadPhaseBvh, CCDSolver, ColliderBuilder, ColliderSet, ImpulseJointHandle, ImpulseJointSet, IntegrationParameters, IslandManager, MotorModel,
-    MultibodyJointSet, NarrowPhase, PhysicsPipeline, PrismaticJointBuilder, RevoluteJointBuilder, RigidBodyBuilder, RigidBodyHandle, RigidBodySet, SoftBodySet,
-    Vector,
-};
 use std::collections::BTreeMap;
 use std::error::Error;
-use std::f64::consts::PI;
 use std::path::Path;
 use std::process::ExitCode;
+use world::{
+    lever_target, Rig, BUMP_M, BUMP_S, BUMP_T0_S, DT, GRAVITY, LEVER_C, LEVER_K, LEVER_KG, LEVER_M, LEVER_PUSH_RAD, LEVER_RADIUS_M, PLATFORM_KG,
+    PLATFORM_SIZE_M, SUSPENSION_HZ, SUSPENSION_ZETA,
+};
 
-/// Step (s).
-const DT: f64 = 1e-3;
 /// Simulated time (s).
 const DURATION_S: f64 = 5.0;
-/// Gravity, world frame (m/s²).
-const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
-/// The bump: amplitude (m), duration (s), onset (s).
-const BUMP_M: f64 = 0.05;
-const BUMP_S: f64 = 0.2;
-const BUMP_T0_S: f64 = 1.0;
-/// Platform box edge lengths (m) and mass (kg).
-const PLATFORM_SIZE_M: [f64; 3] = [1.2, 0.8, 0.1];
-const PLATFORM_KG: f64 = 150.0;
-/// Suspension natural frequency (Hz) and damping ratio, with the human's mass included.
-const SUSPENSION_HZ: f64 = 1.5;
-const SUSPENSION_ZETA: f64 = 0.3;
-/// Gap between the ground's top and the platform's bottom with the spring unloaded (m).
-const UNLOADED_GAP_M: f64 = 0.4;
-/// Lever length (pivot to handle, m), mass (kg), capsule radius (m).
-const LEVER_M: f64 = 0.4;
-const LEVER_KG: f64 = 1.0;
-const LEVER_RADIUS_M: f64 = 0.015;
-/// The lever's return spring (N·m/rad) and damper (N·m·s/rad).
-const LEVER_K: f64 = 50.0;
-const LEVER_C: f64 = 1.0;
-/// The lever's target angle (rad, + = top forward) and the time it is ramped in over (s).
-const LEVER_PUSH_RAD: f64 = 10.0 * PI / 180.0;
-const LEVER_RAMP_S: f64 = 0.5;
-/// Where the pelvis sits on the platform, fore-aft (m, platform frame).
-const PELVIS_X_M: f64 = -0.25;
 /// Scene sampling period (s).
 const SCENE_PERIOD_S: f64 = 0.01;
 
@@ -88,167 +63,6 @@ fn main() -> ExitCode {
             eprintln!("error: {e}");
             ExitCode::FAILURE
         }
-    }
-}
-
-/// The ground's rise at time `t` (m): the 1-cosine bump.
-fn bump(t: f64) -> f64 {
-    let s = (t - BUMP_T0_S) / BUMP_S;
-    if (0.0..=1.0).contains(&s) {
-        0.5 * BUMP_M * (1.0 - (2.0 * PI * s).cos())
-    } else {
-        0.0
-    }
-}
-
-/// The lever's target angle at time `t` (rad): a smoothstep from 0 to [`LEVER_PUSH_RAD`].
-fn lever_target(t: f64) -> f64 {
-    let s = (t / LEVER_RAMP_S).clamp(0.0, 1.0);
-    LEVER_PUSH_RAD * s * s * (3.0 - 2.0 * s)
-}
-
-/// The suspension's spring and damper for a sprung mass (N/m, N·s/m).
-fn suspension(sprung_kg: f64) -> (f64, f64) {
-    let w = 2.0 * PI * SUSPENSION_HZ;
-    let k = sprung_kg * w * w;
-    (k, 2.0 * SUSPENSION_ZETA * (k * sprung_kg).sqrt())
-}
-
-/// The rapier world: the sets, the pipeline and the three bodies with their joints.
-struct World {
-    gravity: Vector3<f64>,
-    params: IntegrationParameters,
-    pipeline: PhysicsPipeline,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
-    ccd: CCDSolver,
-    ground: RigidBodyHandle,
-    platform: RigidBodyHandle,
-    lever: RigidBodyHandle,
-    lever_joint: ImpulseJointHandle,
-    /// The ground body's origin at rest (world, m).
-    ground_z0: f64,
-    /// The platform's centre with the spring unloaded (world, m).
-    platform_z_unloaded: f64,
-    /// Suspension spring (N/m) and damper (N·s/m).
-    suspension: (f64, f64),
-}
-
-impl World {
-    /// The world with the suspension sized for `sprung_kg` and the platform where it carries
-    /// that mass at rest, the lever's pivot at `pivot_in_platform`.
-    fn new(sprung_kg: f64, pivot_in_platform: Vector3<f64>) -> World {
-        let gravity = Vector3::from(GRAVITY);
-        // Joints solved accurately under load (one PGS sweep per substep leaves a bias).
-        let params = IntegrationParameters { dt: DT, num_internal_pgs_iterations: 4, ..Default::default() };
-        let mut bodies = RigidBodySet::new();
-        let mut colliders = ColliderSet::new();
-        let mut impulse_joints = ImpulseJointSet::new();
-        let [lx, ly, lz] = PLATFORM_SIZE_M;
-        // Ground: a slab whose top is at z = 0 at rest.
-        let ground_z0 = -0.05;
-        let ground = bodies.insert(RigidBodyBuilder::kinematic_position_based().translation(Vector::new(0.0, 0.0, ground_z0)));
-        colliders.insert_with_parent(ColliderBuilder::cuboid(1.0, 0.7, 0.05), ground, &mut bodies);
-        // Platform on its suspension, placed at the static sag of the sprung mass.
-        let suspension = suspension(sprung_kg);
-        let platform_z_unloaded = UNLOADED_GAP_M + 0.5 * lz;
-        let sag = sprung_kg * gravity.z / suspension.0;
-        let platform = bodies.insert(RigidBodyBuilder::dynamic().translation(Vector::new(0.0, 0.0, platform_z_unloaded + sag)).can_sleep(false));
-        colliders.insert_with_parent(ColliderBuilder::cuboid(0.5 * lx, 0.5 * ly, 0.5 * lz).mass(PLATFORM_KG), platform, &mut bodies);
-        let spring = PrismaticJointBuilder::new(Vector::Z)
-            .local_anchor1(Vector::new(0.0, 0.0, platform_z_unloaded - ground_z0))
-            .local_anchor2(Vector::ZERO)
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, suspension.0, suspension.1)
-            .build();
-        impulse_joints.insert(ground, platform, spring, true);
-        // Lever: body origin at the pivot, shaft along +z.
-        let pivot = Vector3::new(0.0, 0.0, platform_z_unloaded + sag) + pivot_in_platform;
-        let lever = bodies.insert(RigidBodyBuilder::dynamic().translation(pivot.into()).can_sleep(false));
-        colliders.insert_with_parent(
-            ColliderBuilder::capsule_from_endpoints(Vector::ZERO, Vector::new(0.0, 0.0, LEVER_M), LEVER_RADIUS_M).mass(LEVER_KG),
-            lever,
-            &mut bodies,
-        );
-        let hinge = RevoluteJointBuilder::new(Vector::Y)
-            .local_anchor1(pivot_in_platform.into())
-            .local_anchor2(Vector::ZERO)
-            .motor_model(MotorModel::ForceBased)
-            .motor_position(0.0, LEVER_K, LEVER_C)
-            .build();
-        let lever_joint = impulse_joints.insert(platform, lever, hinge, true);
-        World {
-            gravity,
-            params,
-            pipeline: PhysicsPipeline::new(),
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies,
-            colliders,
-            impulse_joints,
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            ccd: CCDSolver::new(),
-            ground,
-            platform,
-            lever,
-            lever_joint,
-            ground_z0,
-            platform_z_unloaded,
-            suspension,
-        }
-    }
-
-    /// Moves the ground to its pose at `t_end` and steps the world to it (one rapier step).
-    fn step(&mut self, t_end: f64) {
-        if let Some(g) = self.bodies.get_mut(self.ground) {
-            g.set_next_kinematic_translation(Vector::new(0.0, 0.0, self.ground_z0 + bump(t_end)));
-        }
-        self.pipeline.step(
-            self.gravity.into(),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
-    }
-
-    fn body(&self, h: RigidBodyHandle, what: &str) -> Result<&rapier3d_f64::prelude::RigidBody, String> {
-        self.bodies.get(h).ok_or_else(|| format!("rapier body '{what}' is missing"))
-    }
-
-    fn pose(&self, h: RigidBodyHandle, what: &str) -> Result<Isometry3<f64>, String> {
-        Ok((*self.body(h, what)?.position()).into())
-    }
-
-    /// The lever's angle about the pivot (rad, + = top forward) and its rate relative to the
-    /// platform (rad/s).
-    fn lever_angle(&self) -> Result<(f64, f64), String> {
-        let (p, l) = (self.body(self.platform, "platform")?, self.body(self.lever, "lever")?);
-        let joint = self.impulse_joints.get(self.lever_joint).ok_or("the lever's joint is missing")?;
-        let rev = joint.data.as_revolute().ok_or("the lever's joint is not revolute")?;
-        Ok((rev.angle(p.rotation(), l.rotation()), l.angvel().y - p.angvel().y))
-    }
-
-    /// The suspension's displacement from its unloaded length (m, + = extended).
-    fn deflection(&self) -> Result<f64, String> {
-        let (g, p) = (self.body(self.ground, "ground")?, self.body(self.platform, "platform")?);
-        Ok(p.translation().z - g.translation().z - (self.platform_z_unloaded - self.ground_z0))
     }
 }
 
@@ -385,41 +199,13 @@ fn mean(rec: &Recorder, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> f64 {
 
 fn run() -> Result<(), Box<dyn Error>> {
     let out_dir = Path::new("out/rapier_platform");
-    let gravity = Vector3::from(GRAVITY);
-    let mut human = Human::builtin()?;
-    let m_human = human.model().total_mass();
-    // The rest tip poses: those of a first step at rest; then back to rest at t = 0.
-    let at_rest = SeatMotion::at_rest(gravity);
-    let rest_tips: Vec<SpatialTransform> = human.step(DT, &StepInputs::new(at_rest))?.limbs.iter().map(|l| l.tip_pose).collect();
-    human.reset(&at_rest);
-    let rest_target = |k: usize| rest_tips.get(k).copied().ok_or_else(|| format!("the human reports no tip pose for limb {k}"));
-
-    // The seat: soles on the platform's top, pelvis upright.
-    let lz = PLATFORM_SIZE_M[2];
-    let sole_z = human.frame_pose("r_sole")?.translation.z.min(human.frame_pose("l_sole")?.translation.z);
-    let platform_from_seat = Isometry3::translation(PELVIS_X_M, 0.0, 0.5 * lz - sole_z);
-    // The lever's handle at the right hand's grip frame, its pivot LEVER_M below it.
-    let seat_from_grip = human.frame_pose("r_grip")?.to_isometry();
-    let grip_in_platform = (platform_from_seat * seat_from_grip).translation.vector;
-    let pivot_in_platform = grip_in_platform - Vector3::new(0.0, 0.0, LEVER_M);
-    let sprung_kg = PLATFORM_KG + m_human + LEVER_KG;
-    let mut world = World::new(sprung_kg, pivot_in_platform);
-    let mut coupling = RapierCoupling::attach(&human, &mut world.bodies, &mut world.colliders, world.platform, platform_from_seat, gravity)?;
-    // The handle frame on the lever (body origin at the pivot, axes as the platform's at rest).
-    let lever_from_handle = Isometry3::from_parts(Translation3::new(0.0, 0.0, LEVER_M), seat_from_grip.rotation);
-    coupling.grip(&human, &world.bodies, "r_grip", world.lever, lever_from_handle, Grip::default())?;
-    // The right hand's target: the handle's rest pose turned about the pivot (seat axes are
-    // the platform's).
-    let pivot_in_seat = platform_from_seat.inverse_transform_point(&pivot_in_platform.into()).coords;
-    let right_target = |angle: f64| {
-        let turn = Isometry3::from_parts(Translation3::from(pivot_in_seat), UnitQuaternion::from_axis_angle(&Vector3::y_axis(), angle))
-            * Isometry3::from_parts(Translation3::from(-pivot_in_seat), UnitQuaternion::identity());
-        SpatialTransform::from_isometry(&(turn * seat_from_grip))
-    };
+    let mut rig = Rig::new()?;
+    let m_human = rig.human.model().total_mass();
+    let (platform_from_seat, pivot_in_platform, pivot_in_seat, sprung_kg) = (rig.platform_from_seat, rig.pivot_in_platform, rig.pivot_in_seat, rig.sprung_kg);
 
     // Recording.
-    let arm_dofs = human.human_model().limb(Limb::RightArm).dofs;
-    let arm_names: Vec<String> = arm_dofs.iter().map(|&d| human.model().dof_joint(d).name.clone()).collect();
+    let arm_dofs = rig.human.human_model().limb(Limb::RightArm).dofs;
+    let arm_names: Vec<String> = arm_dofs.iter().map(|&d| rig.human.model().dof_joint(d).name.clone()).collect();
     let mut names: Vec<String> = CHANNELS.iter().map(|(n, _)| n.to_string()).collect();
     for dof in &arm_names {
         names.extend(ARM_PARTS.iter().map(|(part, _)| format!("{dof}_{part}")));
@@ -427,7 +213,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let mut rec = Recorder::new(&names)?;
     let n = (DURATION_S / DT).round() as usize;
     rec.reserve(n);
-    let (frames, prims) = scene(&human, &platform_from_seat, &pivot_in_platform);
+    let (frames, prims) = scene(&rig.human, &platform_from_seat, &pivot_in_platform);
     rec.set_scene(frames, prims)?;
     let scene_every = ((SCENE_PERIOD_S / DT).round() as usize).max(1);
     let mut row = Vec::with_capacity(names.len());
@@ -438,33 +224,34 @@ fn run() -> Result<(), Box<dyn Error>> {
          ({SUSPENSION_HZ} Hz, ζ = {SUSPENSION_ZETA} with {sprung_kg:.1} kg sprung); lever k = {LEVER_K} N·m/rad; \
          bump {:.0} mm over {BUMP_S} s at t = {BUMP_T0_S} s; {DURATION_S} s at dt = {DT} s",
         env!("CARGO_PKG_VERSION"),
-        world.suspension.0,
-        world.suspension.1,
+        rig.world.suspension.0,
+        rig.world.suspension.1,
         BUMP_M * 1e3
     );
-    let mut last_vz = world.body(world.platform, "platform")?.linvel().z;
+    let mut last_vz = rig.world.body(rig.world.platform, "platform")?.linvel().z;
     let t_wall = std::time::Instant::now();
     for i in 0..n {
         let t = i as f64 * DT;
-        let targets = [Some(right_target(lever_target(t))), Some(rest_target(1)?), Some(rest_target(2)?), Some(rest_target(3)?)];
         // The world at t, before the coupled step changes its forces.
-        let (lever, lever_rate) = world.lever_angle()?;
-        let p = world.body(world.platform, "platform")?;
+        let (lever, lever_rate) = rig.world.lever_angle()?;
+        let p = rig.world.body(rig.world.platform, "platform")?;
         let (platform_z, platform_vz) = (p.translation().z, p.linvel().z);
-        let ground_z = world.body(world.ground, "ground")?.translation().z - world.ground_z0;
-        let deflection = world.deflection()?;
+        let ground_z = rig.world.body(rig.world.ground, "ground")?.translation().z - rig.world.ground_z0;
+        let deflection = rig.world.deflection()?;
         if i % scene_every == 0 {
             poses.clear();
-            poses.push(world.pose(world.ground, "ground")?);
-            poses.push(world.pose(world.platform, "platform")?);
-            poses.push(world.pose(world.lever, "lever")?);
+            poses.push(rig.world.pose(rig.world.ground, "ground")?);
+            poses.push(rig.world.pose(rig.world.platform, "platform")?);
+            poses.push(rig.world.pose(rig.world.lever, "lever")?);
             poses.push(platform_from_seat);
-            poses.extend(human.kinematics().parent_from_body.iter().map(|x| x.to_isometry()));
+            poses.extend(rig.human.kinematics().parent_from_body.iter().map(|x| x.to_isometry()));
             rec.push_scene(t, &poses)?;
         }
-        let handle_in_seat = coupling.handle_motion(&world.bodies, 0)?.pose.translation.vector;
-        let out = coupling.step(&mut human, &mut world.bodies, DT, targets, &[])?;
-        let grip = *coupling.coupling.grip_wrenches().first().ok_or("the coupling has no grip")?;
+        let handle_in_seat = rig.coupling.handle_motion(&rig.world.physics.bodies, 0)?.pose.translation.vector;
+        // The coupled step, and the world's step to t + DT.
+        rig.step(t)?;
+        let out = rig.human.outputs();
+        let grip = *rig.coupling.coupling.grip_wrenches().first().ok_or("the coupling has no grip")?;
         let s = Sample {
             ground_z,
             platform_z,
@@ -485,7 +272,6 @@ fn run() -> Result<(), Box<dyn Error>> {
             row.extend(ARM_PARTS.iter().map(|(_, f)| f(out, d)));
         }
         rec.push(t, &row)?;
-        world.step(t + DT);
     }
     let wall_s = t_wall.elapsed().as_secs_f64();
 
@@ -504,8 +290,8 @@ fn run() -> Result<(), Box<dyn Error>> {
             kv("dt_s", DT),
             kv("platform_kg", PLATFORM_KG),
             kv("human_kg", m_human),
-            kv("suspension_k_N_m", world.suspension.0),
-            kv("suspension_c_Ns_m", world.suspension.1),
+            kv("suspension_k_N_m", rig.world.suspension.0),
+            kv("suspension_c_Ns_m", rig.world.suspension.1),
             kv("lever_k_Nm_rad", LEVER_K),
             kv("lever_c_Nms_rad", LEVER_C),
             kv("lever_push_rad", LEVER_PUSH_RAD),
@@ -516,7 +302,11 @@ fn run() -> Result<(), Box<dyn Error>> {
     );
     let opts = McapOptions {
         metadata,
-        attachments: vec![McapAttachment { name: "human.urdf".into(), media_type: "application/xml".into(), data: urdf::to_urdf(human.model()).into_bytes() }],
+        attachments: vec![McapAttachment {
+            name: "human.urdf".into(),
+            media_type: "application/xml".into(),
+            data: urdf::to_urdf(rig.human.model()).into_bytes(),
+        }],
         signal_every_n_rows: 1,
         scene_update_period_s: 1.0,
     };
@@ -563,10 +353,10 @@ fn run() -> Result<(), Box<dyn Error>> {
     println!("| real-time factor (simulated s / wall s) | {rtf:.1} | |");
 
     // Physics checks.
-    let (k, _) = world.suspension;
+    let (k, _) = rig.world.suspension;
     let defl_end = mean(&rec, end.0, end.1, |r| r[dfl]);
     let defl_pre = mean(&rec, pre.0, pre.1, |r| r[dfl]);
-    let g = -gravity.z;
+    let g = -GRAVITY[2];
     let sag_ph = (PLATFORM_KG + m_human) * g / k;
     let sag_all = sprung_kg * g / k;
     println!("\nchecks:");
