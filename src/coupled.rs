@@ -740,8 +740,11 @@ pub enum Channel {
     /// Name (with its unit suffix) and value.
     Sample(&'static str, fn(&Sample) -> f64),
     /// Parts (name suffix, value of DOF `d`) of the right arm's joints.
-    ArmJoints(&'static [(&'static str, fn(&HumanOutputs, usize) -> f64)]),
+    ArmJoints(&'static [JointPart]),
 }
+
+/// One part of a joint's channels: the name suffix and the value of DOF `d`.
+pub type JointPart = (&'static str, fn(&HumanOutputs, usize) -> f64);
 
 /// The recorded channels, in CSV order: the one table behind [`CoupledSim::channel_names`] and
 /// [`CoupledSim::record_values`].

@@ -117,6 +117,9 @@ fn velocity_at(rb: &RigidBody, p_world: &Vector3<f64>) -> Vector3<f64> {
     v + w.cross(&(p_world - com))
 }
 
+/// The seat origin's velocity and the seat body's angular velocity, world frame.
+type SeatVelocity = (Vector3<f64>, Vector3<f64>);
+
 /// The rapier side of the coupling: the seat body, the handles, the rigid load, the seat-motion
 /// estimate and what was applied.
 #[derive(Debug, Clone)]
@@ -127,8 +130,8 @@ struct RapierSide {
     handles: Vec<RapierHandle>,
     /// The human as a rigid load on the seat body: composite inertia in the seat frame.
     rigid_load: Inertia,
-    /// Seat origin velocity and seat body angular velocity (world) at the start of the last step.
-    last_velocity: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// Seat origin velocity and seat body angular velocity at the start of the last step.
+    last_velocity: Option<SeatVelocity>,
     /// The seat's motion the human was given in the last step.
     last_seat: Option<SeatMotion>,
     /// What this coupling added to each body last step: (body, force, torque about its centre
@@ -141,9 +144,9 @@ impl RapierSide {
         Ok(world_from_body(body(bodies, "seat", self.seat_body)?) * self.body_from_seat)
     }
 
-    /// Seat origin velocity and angular velocity now (world), and the seat's motion over the last
-    /// step's finite differences (module doc).
-    fn seat_motion(&self, bodies: &RigidBodySet, dt: f64) -> Result<(SeatMotion, (Vector3<f64>, Vector3<f64>)), RapierError> {
+    /// The seat's motion from the last step's finite differences (module doc), and the seat
+    /// origin's velocity and the body's angular velocity now (world) for the next ones.
+    fn seat_motion(&self, bodies: &RigidBodySet, dt: f64) -> Result<(SeatMotion, SeatVelocity), RapierError> {
         let rb = body(bodies, "seat", self.seat_body)?;
         let world_from_seat = world_from_body(rb) * self.body_from_seat;
         let v = velocity_at(rb, &world_from_seat.translation.vector);
