@@ -4,13 +4,18 @@
 //! | Python | Rust |
 //! | --- | --- |
 //! | `Model`, `Data`, `BaseMotion`, `rnea`, `aba`, `crba`, … | `dhm_core::{Model, Data, BaseMotion, algo}` |
+//! | `Aircraft`, `AircraftState`, `Controls`, `Wind`, `Trim`, `Mode`, … | `aircraft` ([`aircraft`]) |
+//! | `Scenario`, `Simulation`, `Run` | `dhm::{scenario, coupled::CoupledSim, study}` ([`study`]) |
 //!
 //! Errors map to `dhm.errors` in one place ([`errors`]); arrays are NumPy float64, shapes
 //! checked ([`convert`]).
 
+mod aircraft;
 mod algo;
 mod convert;
 mod errors;
+mod human;
+mod study;
 
 use pyo3::prelude::*;
 
@@ -19,5 +24,8 @@ use pyo3::prelude::*;
 fn _dhm(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     algo::register(m)?;
+    human::register(m)?;
+    aircraft::register(m)?;
+    study::register(m)?;
     Ok(())
 }

@@ -1,9 +1,9 @@
-//! The built-in human: subject → body data → a 34-DOF [`Model`] with its seated posture.
+//! The built-in human: subject → body data → a 34-DOF [`Model`] with its named postures.
 //!
 //! A [`Subject`] (stature, mass, sex) and a [`BodyData`] file (segment table after de Leva 1996,
 //! DIN 33402-2 dimensions, ranges of motion and strength per joint and direction; the built-in
 //! one is `data/human_male_p50.toml`) go into [`HumanModel::build`], which returns the model,
-//! the seated reference posture and the four limb chains.
+//! the named postures (the rest posture among them) and the four limb chains.
 //!
 //! # Joint conventions (contract between the human builder, IK and control)
 //!
@@ -256,7 +256,7 @@ pub struct SegmentInfo {
     pub com_in_body: Vec3,
 }
 
-/// The built human: model, subject, seated posture, limb chains and a segment summary.
+/// The built human: model, subject, postures, limb chains, torso prism and a segment summary.
 #[derive(Clone, Debug)]
 pub struct HumanModel {
     /// The 34-DOF kinematic tree (base = the seat).

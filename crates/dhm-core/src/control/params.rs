@@ -9,7 +9,7 @@ use std::collections::BTreeMap;
 ///
 /// Default gains: the paper tunes K and D "for a good guidance behaviour without interaction".
 /// We make that rule explicit: each joint's K and D give the joint, with the effective inertia
-/// `M_jj` of the limb's mass matrix in the seated posture, the natural frequency
+/// `M_jj` of the limb's mass matrix in the rest posture, the natural frequency
 /// `natural_frequency_rad_s` and the damping ratio `damping_ratio`: `K = ω² M_jj`,
 /// `D = 2 ζ ω M_jj`. The learning weights of the adaptive part are in the same proportion,
 /// `Q_P = learning_p · K`, `Q_D = learning_d · D` (paper: "in the same proportion to each other
@@ -53,7 +53,7 @@ pub struct ControlParams {
     /// Damping ratio of the torso and neck posture loops [-]. Default 1.0.
     pub posture_damping_ratio: Real,
     /// Passive joint limits: beyond its range of motion each joint meets a spring-damper of
-    /// natural frequency `passive_limit_frequency_rad_s` on its seated effective inertia (the
+    /// natural frequency `passive_limit_frequency_rad_s` on its rest-posture effective inertia (the
     /// ligaments and tissues; not subject to the torque limits) [rad/s]. Default 30 rad/s.
     pub passive_limit_frequency_rad_s: Real,
     /// Lowest stiffness of a passive joint limit [N·m/rad]. Default 20 N·m/rad.
