@@ -324,10 +324,14 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(t)).unwrap_err();
     assert!(e.to_string().contains("not a proper rotation"), "{e}");
     // A finite but absurd wrench drives the state to infinity: the step fails, naming the state
-    // entry, and leaves the state as it was.
+    // entry, and leaves the state as it was, the IK solutions of a moved target included
+    // (regression: they were kept).
     let before = h.state().clone();
     let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
-    let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w)).unwrap_err();
+    let mut moved = h.outputs().limbs[0].tip_pose;
+    moved.translation.x += 0.05;
+    let inputs = StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w).with_targets([Some(moved), None, None, None]);
+    let e = h.step(DT, &inputs).unwrap_err();
     assert!(e.to_string().contains("non-finite value in state"), "{e}");
     assert_eq!(h.state(), &before);
     let mut bad = h.state().clone();

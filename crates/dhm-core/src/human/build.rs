@@ -109,6 +109,7 @@ impl Human {
             q_ref_full: q0,
             fext_full: vec![Force::zero(); nb],
             q_s: DVec::zeros(nv),
+            q_ik0: DVec::zeros(nv),
             v_s: DVec::zeros(nv),
             hm,
         };

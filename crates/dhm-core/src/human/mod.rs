@@ -171,6 +171,8 @@ pub struct Human {
     fext_full: Vec<Force>,
     q_s: DVec,
     v_s: DVec,
+    /// The IK solutions at the start of the step, restored if the step fails.
+    q_ik0: DVec,
 }
 
 impl Human {
@@ -336,12 +338,17 @@ impl Human {
 
     /// Advances by `dt` \[s\] with `inputs` held over the step. Returns the outputs at the start
     /// of the step (and the seat reaction over it). Bad input is rejected before anything
-    /// changes; a step that ends non-finite leaves the state as it was.
+    /// changes; a step that fails (a non-finite state, an IK error) leaves the state, the held
+    /// IK solutions included, as it was.
     pub fn step(&mut self, dt: Real, inputs: &StepInputs<'_>) -> Result<&HumanOutputs, HumanError> {
         self.check_inputs(dt, inputs)?;
         let seat = inputs.seat.base_motion();
+        self.q_ik0.copy_from(&self.state.q_ik);
         if self.state.steps % self.ik_every == 0 {
-            self.run_ik(&seat, &inputs.targets)?;
+            if let Err(e) = self.run_ik(&seat, &inputs.targets) {
+                self.state.q_ik.copy_from(&self.q_ik0);
+                return Err(e);
+            }
         } else {
             for l in &mut self.out.limbs {
                 l.ik = None;
@@ -380,6 +387,9 @@ impl Human {
         };
         self.state.x = x;
         self.stages = stages;
+        if outcome.is_err() {
+            self.state.q_ik.copy_from(&self.q_ik0);
+        }
         self.out.seat_reaction = outcome?;
         self.state.t += dt;
         self.state.steps += 1;
