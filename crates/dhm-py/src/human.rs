@@ -1,0 +1,850 @@
+//! The stepped human of `dhm_core::human`: a `Human` (skeleton, IK and motor control of the four
+//! limbs, torso and neck posture control) a host steps with the seat's motion, limb targets and
+//! external wrenches; its `HumanOutputs`, its saved `HumanState` and the `SeatMotion` input.
+//!
+//! | Python | Rust |
+//! | --- | --- |
+//! | `Human(stature_m, mass_kg, sex, body_toml, rest_posture, control, ik)` | `Human::new(HumanModel, ControlParams, IkSettings)` |
+//! | `Human.step(dt, seat, targets, wrenches, sensed)` | `Human::step(dt, &StepInputs)` |
+//! | `SeatMotion`, `HumanState`, `HumanOutputs`, `LimbOutputs` | the types of the same names |
+//!
+//! Everything the human reports is in its seat frame (x forward, y left, z up), relative to the
+//! seat. Inputs are converted and checked before the step, which then runs with the GIL
+//! released; a rejected input leaves the human as it was.
+
+use crate::algo::{body_data, human_model, Model};
+use crate::convert::{array1, finite, finite_vector, flat_matrix, force_array, motion_array, pose, pose_array};
+use crate::errors::{error, Kind, PyResultExt};
+use dhm_core::control::ControlParams;
+use dhm_core::human::{self as core, ExternalWrench, FrameKey, Integrator, StepInputs};
+use dhm_core::ik::{IkSettings, IkStatus};
+use dhm_core::math::{DVec, Mat7, Vec3};
+use dhm_core::spatial::{Force, SpatialTransform};
+use dhm_core::FrameId;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMapping, PySequence, PyString, PyTuple, PyType};
+
+/// Standard gravity in seat axes for an upright seat on earth \[m/s²\].
+const GRAVITY: Vec3 = Vec3::new(0.0, 0.0, -9.81);
+
+/// Limb names in `dhm_core::Limb` order, for messages.
+const LIMB_NAMES: [&str; 4] = ["right arm", "left arm", "right leg", "left leg"];
+
+// ---------------------------------------------------------------------------------------------
+// Array-likes in
+// ---------------------------------------------------------------------------------------------
+
+/// `obj` as a C-contiguous float64 array (any array-like: list, tuple, integer array, …).
+fn float_array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let kw = PyDict::new(py);
+    kw.set_item("dtype", "float64")?;
+    let a = np.call_method("ascontiguousarray", (obj,), Some(&kw)).map_err(|e| error(Kind::Data, format!("{name}: expected an array of numbers ({e})")))?;
+    a.cast_into::<PyUntypedArray>().map_err(|_| error(Kind::Data, format!("{name}: expected an array of numbers")))
+}
+
+/// A 1-D float64 array-like.
+fn array1_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    let a = float_array(name, obj)?;
+    if a.ndim() != 1 {
+        return Err(error(Kind::Shape, format!("{name}: expected a 1-D array, got shape {:?}", a.shape())));
+    }
+    Ok(a.cast_into::<PyArray1<f64>>().map_err(PyErr::from)?.readonly())
+}
+
+/// A 2-D float64 array-like.
+fn array2_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
+    let a = float_array(name, obj)?;
+    if a.ndim() != 2 {
+        return Err(error(Kind::Shape, format!("{name}: expected a 2-D array, got shape {:?}", a.shape())));
+    }
+    Ok(a.cast_into::<PyArray2<f64>>().map_err(PyErr::from)?.readonly())
+}
+
+/// A finite 3-vector from an array-like, or a number for all three components.
+fn vec3_or_scalar(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec3> {
+    if obj.is_instance_of::<PyFloat>() || (obj.is_instance_of::<PyInt>() && !obj.is_instance_of::<PyBool>()) {
+        let x: f64 = obj.extract()?;
+        finite(name, &[x])?;
+        return Ok(Vec3::new(x, x, x));
+    }
+    let v = finite_vector(name, &array1_like(name, obj)?, 3)?;
+    Ok(Vec3::new(v[0], v[1], v[2]))
+}
+
+/// A finite 6-vector `[moment; force]` from an array-like.
+fn force6(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Force> {
+    let v = finite_vector(name, &array1_like(name, obj)?, 6)?;
+    Ok(Force { angular: Vec3::new(v[0], v[1], v[2]), linear: Vec3::new(v[3], v[4], v[5]) })
+}
+
+/// The items of a sequence (list, tuple, any `collections.abc.Sequence` but str and bytes);
+/// `None` if `obj` is not one.
+fn items<'py>(obj: &Bound<'py, PyAny>) -> PyResult<Option<Vec<Bound<'py, PyAny>>>> {
+    if obj.is_instance_of::<PyString>() || obj.is_instance_of::<PyBytes>() {
+        return Ok(None);
+    }
+    match obj.cast::<PySequence>() {
+        Ok(s) => Ok(Some(s.to_list()?.iter().collect())),
+        Err(_) => Ok(None),
+    }
+}
+
+/// A sequence of exactly four entries, one per limb (`None` allowed).
+fn four<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+    let Some(items) = items(obj)? else {
+        return Err(error(Kind::Data, format!("{name}: expected a list of 4 entries (right arm, left arm, right leg, left leg)")));
+    };
+    if items.len() != 4 {
+        return Err(error(Kind::Shape, format!("{name}: expected 4 entries (right arm, left arm, right leg, left leg), got {}", items.len())));
+    }
+    Ok(items)
+}
+
+/// A frame given by name or index.
+fn frame_key(model: &dhm_core::Model, frame: &Bound<'_, PyAny>) -> PyResult<FrameId> {
+    if frame.is_instance_of::<PyInt>() && !frame.is_instance_of::<PyBool>() {
+        let n = model.frames().len();
+        let i: i64 = frame.extract().map_err(|_| error(Kind::OutOfRange, format!("frame {frame}: the model has {n} frames")))?;
+        return match usize::try_from(i) {
+            Ok(i) => FrameId(i).frame_id(model).py(),
+            Err(_) => Err(error(Kind::OutOfRange, format!("frame {i}: the model has {n} frames"))),
+        };
+    }
+    match frame.cast::<PyString>() {
+        Ok(s) => s.to_cow()?.as_ref().frame_id(model).py(),
+        Err(_) => Err(error(Kind::Data, "frame: expected a frame name (str) or index (int)")),
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Parameter tables: a dict or TOML text, merged over the body file's
+// ---------------------------------------------------------------------------------------------
+
+/// A Python value as a TOML value (str, int, float, bool, dict, list or tuple); `key` names it
+/// in messages.
+fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
+    if let Ok(b) = v.cast::<PyBool>() {
+        return Ok(toml::Value::Boolean(b.is_true()));
+    }
+    if v.is_instance_of::<PyInt>() {
+        let i: i64 = v.extract().map_err(|_| error(Kind::Data, format!("{key}: integer out of the 64-bit range")))?;
+        return Ok(toml::Value::Integer(i));
+    }
+    if v.is_instance_of::<PyFloat>() {
+        return Ok(toml::Value::Float(v.extract()?));
+    }
+    if let Ok(s) = v.cast::<PyString>() {
+        return Ok(toml::Value::String(s.to_cow()?.into_owned()));
+    }
+    if let Ok(d) = v.cast::<PyMapping>() {
+        return Ok(toml::Value::Table(toml_table(key, d)?));
+    }
+    if let Some(items) = items(v)? {
+        let arr = items.iter().enumerate().map(|(i, x)| toml_value(&format!("{key}[{i}]"), x)).collect::<PyResult<Vec<_>>>()?;
+        return Ok(toml::Value::Array(arr));
+    }
+    let ty = v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
+    Err(error(Kind::Data, format!("{key}: unsupported value of type '{ty}' (expected str, int, float, bool, dict or list)")))
+}
+
+/// A Python mapping (a dict) as a TOML table; `prefix` names it in messages.
+fn toml_table(prefix: &str, d: &Bound<'_, PyMapping>) -> PyResult<toml::Table> {
+    let mut t = toml::Table::new();
+    for kv in d.items()?.iter() {
+        let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = kv.extract()?;
+        let k: String = k.extract().map_err(|_| error(Kind::Data, format!("{prefix}: keys must be str, got {k}")))?;
+        let key = format!("{prefix}.{k}");
+        t.insert(k, toml_value(&key, &v)?);
+    }
+    Ok(t)
+}
+
+/// `control=` / `ik=`: a dict, or TOML text with the table's keys (or a text with a single
+/// `[name]` table).
+fn table_arg(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<toml::Table> {
+    if let Ok(d) = obj.cast::<PyMapping>() {
+        return toml_table(name, d);
+    }
+    let Ok(s) = obj.cast::<PyString>() else {
+        return Err(error(Kind::Data, format!("{name}: expected a dict or a TOML text of the [{name}] table")));
+    };
+    let t: toml::Table = toml::from_str(&s.to_cow()?).map_err(|e| error(Kind::Data, format!("{name}: {e}")))?;
+    match (t.len(), t.get(name)) {
+        (1, Some(toml::Value::Table(inner))) => Ok(inner.clone()),
+        _ => Ok(t),
+    }
+}
+
+/// `over` merged key by key into `base` (nested tables merged too).
+fn merge(base: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            _ => {
+                base.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+/// A TOML value as a Python object (the inverse of [`toml_value`]; a datetime as its text).
+fn py_value<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        toml::Value::String(s) => PyString::new(py, s).into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(x) => PyFloat::new(py, *x).into_any(),
+        toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
+        toml::Value::Datetime(d) => PyString::new(py, &d.to_string()).into_any(),
+        toml::Value::Array(a) => PyList::new(py, a.iter().map(|x| py_value(py, x)).collect::<PyResult<Vec<_>>>()?)?.into_any(),
+        toml::Value::Table(t) => py_dict(py, t)?.into_any(),
+    })
+}
+
+fn py_dict<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    for (k, v) in t {
+        d.set_item(k, py_value(py, v)?)?;
+    }
+    Ok(d)
+}
+
+// ---------------------------------------------------------------------------------------------
+// SeatMotion
+// ---------------------------------------------------------------------------------------------
+
+/// The seat's motion as the human needs it: what an inertial measurement unit fixed to the seat
+/// measures at the seat origin, in seat axes (x forward, y left, z up).
+///
+/// The human is simulated in the frame that moves with the seat origin without rotating with
+/// it. Its dynamics there need the seat's angular velocity ω [rad/s], its angular acceleration
+/// ω̇ [rad/s²] and the specific force f = a − g at the seat origin [m/s²] (the origin's
+/// classical acceleration a minus gravity g: (0, 0, 9.81) for a seat at rest on earth with z up).
+/// The seat's linear velocity does not enter: a host moving at 67 m/s and one at rest with the
+/// same f, ω, ω̇ give the same human motion. Each argument is a 3-vector or one number for all
+/// three components.
+#[pyclass(module = "dhm._dhm", frozen)]
+#[derive(Clone, Copy)]
+pub struct SeatMotion {
+    pub(crate) inner: core::SeatMotion,
+}
+
+#[pymethods]
+impl SeatMotion {
+    #[new]
+    #[pyo3(
+        signature = (angular_velocity=None, angular_acceleration=None, specific_force=None),
+        text_signature = "(angular_velocity=0.0, angular_acceleration=0.0, specific_force=(0.0, 0.0, 9.81))"
+    )]
+    fn new(
+        angular_velocity: Option<&Bound<'_, PyAny>>,
+        angular_acceleration: Option<&Bound<'_, PyAny>>,
+        specific_force: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let or = |name: &str, a: Option<&Bound<'_, PyAny>>, d: Vec3| a.map_or(Ok(d), |a| vec3_or_scalar(name, a));
+        Ok(Self {
+            inner: core::SeatMotion {
+                angular_velocity: or("seat angular velocity", angular_velocity, Vec3::zeros())?,
+                angular_acceleration: or("seat angular acceleration", angular_acceleration, Vec3::zeros())?,
+                specific_force: or("seat specific force", specific_force, Vec3::new(0.0, 0.0, 9.81))?,
+            },
+        })
+    }
+
+    /// A seat at rest (or in uniform straight motion) in gravity `gravity` (seat axes, m/s²),
+    /// e.g. (0, 0, −9.81) for an upright seat on earth: ω = ω̇ = 0, f = −gravity.
+    #[staticmethod]
+    fn at_rest(gravity: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let g = vec3_or_scalar("gravity", gravity)?;
+        Ok(Self { inner: core::SeatMotion::at_rest(g) })
+    }
+
+    /// From a rigid body's kinematics at the seat origin, all in seat axes: angular velocity ω
+    /// [rad/s], angular acceleration ω̇ [rad/s²], the origin's classical acceleration a and
+    /// gravity g [m/s²] (f = a − g).
+    #[staticmethod]
+    fn from_acceleration(
+        angular_velocity: &Bound<'_, PyAny>,
+        angular_acceleration: &Bound<'_, PyAny>,
+        acceleration: &Bound<'_, PyAny>,
+        gravity: &Bound<'_, PyAny>,
+    ) -> PyResult<Self> {
+        Ok(Self {
+            inner: core::SeatMotion::from_acceleration(
+                vec3_or_scalar("seat angular velocity", angular_velocity)?,
+                vec3_or_scalar("seat angular acceleration", angular_acceleration)?,
+                vec3_or_scalar("seat acceleration", acceleration)?,
+                vec3_or_scalar("gravity", gravity)?,
+            ),
+        })
+    }
+
+    /// Angular velocity ω of the seat, seat axes [rad/s], shape (3,).
+    #[getter]
+    fn angular_velocity<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.angular_velocity.as_slice())
+    }
+    /// Angular acceleration ω̇ of the seat, seat axes [rad/s²], shape (3,).
+    #[getter]
+    fn angular_acceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.angular_acceleration.as_slice())
+    }
+    /// Specific force a − g at the seat origin, seat axes [m/s²], shape (3,).
+    #[getter]
+    fn specific_force<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.specific_force.as_slice())
+    }
+    /// Pickling: the class and its three vectors.
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(&self, py: Python<'py>) -> (Bound<'py, PyType>, (Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)) {
+        (py.get_type::<Self>(), (self.angular_velocity(py), self.angular_acceleration(py), self.specific_force(py)))
+    }
+    fn __repr__(&self) -> String {
+        let s = &self.inner;
+        let v = |x: &Vec3| format!("({}, {}, {})", x.x, x.y, x.z);
+        format!(
+            "SeatMotion(angular_velocity={}, angular_acceleration={}, specific_force={})",
+            v(&s.angular_velocity),
+            v(&s.angular_acceleration),
+            v(&s.specific_force)
+        )
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// HumanState
+// ---------------------------------------------------------------------------------------------
+
+/// The integrated state of a `Human`: what is saved and restored (`Human.state`,
+/// `Human.set_state`). Restoring it reproduces a run bit for bit; it pickles exactly.
+#[pyclass(module = "dhm._dhm", frozen)]
+#[derive(Clone)]
+pub struct HumanState {
+    pub(crate) inner: core::HumanState,
+}
+
+#[pymethods]
+impl HumanState {
+    /// A state from its parts (`Human.set_state` checks them against the human): time `t` \[s\],
+    /// `steps` taken (sets the IK schedule), the flat continuous state `x` and the held IK
+    /// solutions `q_ik` \[rad\] (length nv).
+    #[new]
+    fn new(t: f64, steps: u64, x: &Bound<'_, PyAny>, q_ik: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let x = array1_like("state.x", x)?;
+        let q_ik = array1_like("state.q_ik", q_ik)?;
+        let x = crate::convert::vector("state.x", &x, None)?;
+        let q_ik = crate::convert::vector("state.q_ik", &q_ik, None)?;
+        Ok(Self { inner: core::HumanState { t, steps, x, q_ik } })
+    }
+    /// Time \[s\].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.t
+    }
+    /// Steps taken since the last reset (sets the IK schedule).
+    #[getter]
+    fn steps(&self) -> u64 {
+        self.inner.steps
+    }
+    /// The flat continuous state: q, q̇, then per limb its filters, K_a, D_a and reference
+    /// filter, then the torso's seat-motion filter (`Human.state_name(i)` names entry i).
+    #[getter]
+    fn x<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.x.as_slice())
+    }
+    /// The IK solutions held between IK calls, full q layout (torso entries = rest posture)
+    /// \[rad\].
+    #[getter]
+    fn q_ik<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        array1(py, self.inner.q_ik.as_slice())
+    }
+    /// Pickling: the class and `(t, steps, x, q_ik)` (float64 arrays: exact to the bit).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(&self, py: Python<'py>) -> (Bound<'py, PyType>, (f64, u64, Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)) {
+        (py.get_type::<Self>(), (self.inner.t, self.inner.steps, self.x(py), self.q_ik(py)))
+    }
+    fn __repr__(&self) -> String {
+        format!("HumanState(t={}, steps={}, len(x)={}, len(q_ik)={})", self.inner.t, self.inner.steps, self.inner.x.len(), self.inner.q_ik.len())
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Outputs
+// ---------------------------------------------------------------------------------------------
+
+/// A 7×7 matrix as an array.
+fn mat7_array<'py>(py: Python<'py>, m: &Mat7) -> Bound<'py, PyArray2<f64>> {
+    flat_matrix(py, (0..49).map(|k| m[(k / 7, k % 7)]).collect(), 7, 7)
+}
+
+/// One limb's outputs of a step.
+#[pyclass(module = "dhm._dhm", frozen)]
+pub struct LimbOutputs {
+    inner: core::LimbOutputs,
+}
+
+#[pymethods]
+impl LimbOutputs {
+    /// `seat_from_tip`: the end-effector (tip frame) pose in the seat frame, 4×4.
+    #[getter]
+    fn tip_pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        pose_array(py, &self.inner.tip_pose)
+    }
+    /// The adaptive stiffness K_a [N·m/rad], 7×7.
+    #[getter]
+    fn k_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        mat7_array(py, &self.inner.k_a)
+    }
+    /// The adaptive damping D_a [N·m·s/rad], 7×7.
+    #[getter]
+    fn d_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        mat7_array(py, &self.inner.d_a)
+    }
+    /// The forgetting rate γ of the adaptive part (paper eq. 11).
+    #[getter]
+    fn gamma(&self) -> f64 {
+        self.inner.gamma
+    }
+    /// The filtered wrench at the tip `[moment; force]`, limb base axes [N·m, N], shape (6,).
+    #[getter]
+    fn tip_wrench_filtered<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        force_array(py, &self.inner.tip_wrench_filtered)
+    }
+    /// The IK's outcome this step: `'converged'`, `'iteration_limit'` or `'out_of_reach'`;
+    /// `None` if the IK did not run for this limb (no target, off the IK schedule, or held).
+    #[getter]
+    fn ik_status(&self) -> Option<&'static str> {
+        self.inner.ik.map(|r| match r.status {
+            IkStatus::Converged => "converged",
+            IkStatus::IterationLimit => "iteration_limit",
+            IkStatus::OutOfReach => "out_of_reach",
+        })
+    }
+    /// The IK's remaining position error ‖r_target − r‖ \[m\] (`None` if it did not run).
+    #[getter]
+    fn ik_position_error(&self) -> Option<f64> {
+        self.inner.ik.map(|r| r.position_error)
+    }
+    /// The IK's remaining orientation error (rotation angle) \[rad\] (`None` if it did not run).
+    #[getter]
+    fn ik_orientation_error(&self) -> Option<f64> {
+        self.inner.ik.map(|r| r.orientation_error)
+    }
+    /// The IK's iterations this step (`None` if it did not run).
+    #[getter]
+    fn ik_iterations(&self) -> Option<usize> {
+        self.inner.ik.map(|r| r.iterations)
+    }
+    /// True if the IK's QP solver failed this step and the limb kept its last solution.
+    #[getter]
+    fn ik_held(&self) -> bool {
+        self.inner.ik_held
+    }
+    fn __repr__(&self) -> String {
+        let t = self.inner.tip_pose.translation;
+        format!("LimbOutputs(tip=({:.4}, {:.4}, {:.4}), ik_status={:?})", t.x, t.y, t.z, self.ik_status())
+    }
+}
+
+/// What a `Human` reports for one step: evaluated at the start of the step, except
+/// `seat_reaction`, the mean over the step. Arrays have length nv unless stated.
+#[pyclass(module = "dhm._dhm", frozen)]
+pub struct HumanOutputs {
+    inner: core::HumanOutputs,
+}
+
+fn dvec<'py>(py: Python<'py>, v: &DVec) -> Bound<'py, PyArray1<f64>> {
+    array1(py, v.as_slice())
+}
+
+#[pymethods]
+impl HumanOutputs {
+    /// Time at the start of the step \[s\].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.t
+    }
+    /// Joint angles \[rad\].
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.q)
+    }
+    /// Joint rates [rad/s].
+    #[getter]
+    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.v)
+    }
+    /// Reference angles q_ref \[rad\] (the IK for the limbs, the rest posture for torso and neck).
+    #[getter]
+    fn q_ref<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.q_ref)
+    }
+    /// q − q_ref \[rad\].
+    #[getter]
+    fn deflection<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.deflection)
+    }
+    /// Applied joint torque τ (after the limits) [N·m].
+    #[getter]
+    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.tau)
+    }
+    /// Inverse-dynamics feed-forward τ_I (gravity for torso and neck) [N·m].
+    #[getter]
+    fn tau_ff<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.tau_ff)
+    }
+    /// PD part τ_PD [N·m].
+    #[getter]
+    fn tau_pd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.tau_pd)
+    }
+    /// Adaptive PD part τ_aPD [N·m] (zero for torso and neck).
+    #[getter]
+    fn tau_apd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.tau_apd)
+    }
+    /// Utilisation τ/τ_limit ∈ [−1, 1] per joint.
+    #[getter]
+    fn utilisation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.utilisation)
+    }
+    /// Passive joint-limit torque [N·m] (non-zero only beyond the range of motion).
+    #[getter]
+    fn tau_passive<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.tau_passive)
+    }
+    /// Joint accelerations [rad/s²].
+    #[getter]
+    fn ddq<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        dvec(py, &self.inner.ddq)
+    }
+    /// The wrench `[moment; force]` the body exerts on its seat, seat axes, about the seat origin
+    /// [N·m, N], averaged over the step with the integrator's weights (dt times it is the
+    /// momentum the seat gives up); at rest in gravity −9.81 m/s² along z it is
+    /// `[r_com × (0, 0, −m g); (0, 0, −m g)]`. Shape (6,).
+    #[getter]
+    fn seat_reaction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        force_array(py, &self.inner.seat_reaction)
+    }
+    /// The four limbs: right arm, left arm, right leg, left leg.
+    #[getter]
+    fn limbs(&self) -> Vec<LimbOutputs> {
+        self.inner.limbs.iter().map(|l| LimbOutputs { inner: l.clone() }).collect()
+    }
+    fn __repr__(&self) -> String {
+        format!("HumanOutputs(t={}, nv={})", self.inner.t, self.inner.q.len())
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Human
+// ---------------------------------------------------------------------------------------------
+
+/// What a `Human` was built from: pickled with its state.
+#[derive(Clone)]
+struct Args {
+    stature_m: Option<f64>,
+    mass_kg: Option<f64>,
+    sex: Option<String>,
+    body_toml: Option<String>,
+    rest_posture: Option<String>,
+    control: Option<toml::Table>,
+    ik: Option<toml::Table>,
+}
+
+fn integrator_name(i: Integrator) -> &'static str {
+    match i {
+        Integrator::Rk4 => "rk4",
+        Integrator::SemiImplicitEuler => "semi_implicit_euler",
+    }
+}
+
+/// A human with IK and motor control of the four limbs and posture control of torso and neck,
+/// stepped by a host with the seat's motion (`SeatMotion`), end-effector targets and external
+/// wrenches. Everything it reports is in its seat frame (x forward, y left, z up at the pelvis
+/// attachment), relative to the seat.
+///
+/// The subject (defaults: the body file's, 1.75 m, 80 kg, male) and the body data (the built-in
+/// file or a body data file's TOML text) are those of `Model.human`. `control` and `ik` are the
+/// `[control]` and `[ik]` parameters as a dict (str, int, float, bool, dict, list values) or as
+/// TOML text, merged key by key (nested tables too) over the body file's tables; unknown keys
+/// and wrong types raise `DataError`. It starts at rest in the rest posture on a seat at rest in
+/// gravity (0, 0, −9.81), with K_a = D_a = 0 and every filter settled. Picklable: the
+/// construction arguments and the state, so that a restored human continues bit for bit.
+#[pyclass(module = "dhm._dhm")]
+pub struct Human {
+    inner: dhm_core::Human,
+    model: Py<Model>,
+    args: Args,
+    integrator: Integrator,
+    ik_every: u64,
+}
+
+impl Human {
+    fn build(py: Python<'_>, args: Args) -> PyResult<Self> {
+        let data = body_data(args.body_toml.as_deref())?;
+        let hm = human_model(args.stature_m, args.mass_kg, args.sex.as_deref(), args.body_toml.as_deref(), args.rest_posture.as_deref())?;
+        let (mut control, mut ik) = (data.control.clone(), data.ik.clone());
+        if let Some(c) = &args.control {
+            merge(&mut control, c);
+        }
+        if let Some(i) = &args.ik {
+            merge(&mut ik, i);
+        }
+        let params = ControlParams::from_table(&control).py()?;
+        let settings = IkSettings::from_table(&ik).map_err(dhm_core::HumanError::IkSettings).py()?;
+        let model = Py::new(py, Model { inner: hm.model.clone(), human: Some(hm.clone()) })?;
+        let inner = dhm_core::Human::new(hm, params, settings).py()?;
+        Ok(Self { inner, model, args, integrator: Integrator::Rk4, ik_every: 1 })
+    }
+
+    /// Checks a state against this human (sizes, finiteness) so that `set_state` cannot fail
+    /// half-way.
+    fn check_state(&self, s: &core::HumanState) -> PyResult<()> {
+        let (len, nv) = (self.inner.state().x.len(), self.inner.model().nv());
+        if s.x.len() != len {
+            return Err(error(Kind::Shape, format!("state.x: expected length {len}, got {}", s.x.len())));
+        }
+        if s.q_ik.len() != nv {
+            return Err(error(Kind::Shape, format!("state.q_ik: expected length {nv}, got {}", s.q_ik.len())));
+        }
+        finite("state.t", &[s.t])?;
+        if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
+            return Err(error(Kind::NonFinite, format!("state.x ({}): non-finite value {} at index {i}", self.inner.state_name(i), s.x[i])));
+        }
+        finite("state.q_ik", s.q_ik.as_slice())
+    }
+}
+
+#[pymethods]
+impl Human {
+    #[new]
+    #[pyo3(signature = (stature_m=None, mass_kg=None, sex=None, body_toml=None, rest_posture=None, control=None, ik=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        stature_m: Option<f64>,
+        mass_kg: Option<f64>,
+        sex: Option<String>,
+        body_toml: Option<String>,
+        rest_posture: Option<String>,
+        control: Option<&Bound<'_, PyAny>>,
+        ik: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<Self> {
+        let control = control.map(|c| table_arg("control", c)).transpose()?;
+        let ik = ik.map(|i| table_arg("ik", i)).transpose()?;
+        Self::build(py, Args { stature_m, mass_kg, sex, body_toml, rest_posture, control, ik })
+    }
+
+    /// The human's kinematic tree (a `Model` of the built-in human: frame names, limits, …).
+    #[getter]
+    fn model(&self, py: Python<'_>) -> Py<Model> {
+        self.model.clone_ref(py)
+    }
+    /// Number of DOFs.
+    #[getter]
+    fn nv(&self) -> usize {
+        self.inner.model().nv()
+    }
+    /// Time \[s\].
+    #[getter]
+    fn t(&self) -> f64 {
+        self.inner.state().t
+    }
+    /// Joint angles now \[rad\], shape (nv,).
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.inner.q().iter().copied())
+    }
+    /// Joint rates now [rad/s], shape (nv,).
+    #[getter]
+    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_iter(py, self.inner.v().iter().copied())
+    }
+    /// The integrator: `'rk4'` (default) or `'semi_implicit_euler'`.
+    #[getter]
+    fn integrator(&self) -> &'static str {
+        integrator_name(self.integrator)
+    }
+    /// The IK runs every `ik_every` steps (default 1).
+    #[getter]
+    fn ik_every(&self) -> u64 {
+        self.ik_every
+    }
+
+    /// Resets to rest in the rest posture at t = 0, every filter settled on `seat` (default: at
+    /// rest in gravity (0, 0, −9.81)) and no end-effector wrench; K_a = D_a = 0.
+    #[pyo3(signature = (seat=None))]
+    fn reset(&mut self, seat: Option<&SeatMotion>) {
+        let seat = seat.map_or(core::SeatMotion::at_rest(GRAVITY), |s| s.inner);
+        self.inner.reset(&seat);
+    }
+
+    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default) or
+    /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler).
+    fn set_integrator(&mut self, integrator: &str) -> PyResult<()> {
+        self.integrator = match integrator {
+            "rk4" => Integrator::Rk4,
+            "semi_implicit_euler" => Integrator::SemiImplicitEuler,
+            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4' or 'semi_implicit_euler', got '{integrator}'"))),
+        };
+        self.inner.set_integrator(self.integrator);
+        Ok(())
+    }
+
+    /// Runs the IK every `n` steps (n ≥ 1; default 1); between IK calls a limb holds its last
+    /// solution.
+    fn set_ik_every(&mut self, n: i64) -> PyResult<()> {
+        let n = u64::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(|| error(Kind::Data, format!("ik_every: must be >= 1, got {n}")))?;
+        self.ik_every = n;
+        self.inner.set_ik_every(n);
+        Ok(())
+    }
+
+    /// Advances by `dt` \[s\] with the inputs held over the step and returns the outputs (at the
+    /// start of the step; the seat reaction over it).
+    ///
+    /// - `seat`: the seat's motion (default: at rest in gravity (0, 0, −9.81));
+    /// - `targets`: 4 entries (right arm, left arm, right leg, left leg), each a `seat_from_tip`
+    ///   4×4 pose or `None` (keep the last IK solution); default none;
+    /// - `wrenches`: `(frame, wrench)` pairs, the frame by name or index (its body carries the
+    ///   wrench, its origin is the point of application), `wrench` `[moment; force]` in seat
+    ///   axes about the frame origin [N·m, N];
+    /// - `sensed`: 4 entries, the tip wrench `[moment; force]` (seat axes, about the tip frame
+    ///   origin) each limb's feed-forward senses, or `None`: what `wrenches` apply at that tip.
+    ///
+    /// Bad input (shapes, NaN, a target that is not a rotation, an unknown frame) raises before
+    /// anything changes; a step that ends non-finite raises `NonFiniteError` and leaves the state
+    /// as it was.
+    #[pyo3(signature = (dt, seat=None, targets=None, wrenches=None, sensed=None))]
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        dt: f64,
+        seat: Option<&SeatMotion>,
+        targets: Option<&Bound<'_, PyAny>>,
+        wrenches: Option<&Bound<'_, PyAny>>,
+        sensed: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<HumanOutputs> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(error(Kind::Data, format!("dt: must be finite and > 0, got {dt}")));
+        }
+        let seat = seat.map_or(core::SeatMotion::at_rest(GRAVITY), |s| s.inner);
+        let mut tg: [Option<SpatialTransform>; 4] = [None; 4];
+        if let Some(t) = targets {
+            for (k, item) in four("targets", t)?.iter().enumerate() {
+                if !item.is_none() {
+                    let name = format!("targets[{k}] ({})", LIMB_NAMES[k]);
+                    tg[k] = Some(pose(&name, &array2_like(&name, item)?)?);
+                }
+            }
+        }
+        let mut sn: [Option<Force>; 4] = [None; 4];
+        if let Some(s) = sensed {
+            for (k, item) in four("sensed", s)?.iter().enumerate() {
+                if !item.is_none() {
+                    sn[k] = Some(force6(&format!("sensed[{k}] ({})", LIMB_NAMES[k]), item)?);
+                }
+            }
+        }
+        let mut ws = Vec::new();
+        if let Some(w) = wrenches {
+            let bad = || error(Kind::Data, "wrenches: expected a list of (frame, 6-array) pairs");
+            for (k, pair) in items(w)?.ok_or_else(bad)?.iter().enumerate() {
+                let w = match items(pair)?.as_deref() {
+                    Some([f, w]) => ExternalWrench { frame: frame_key(self.inner.model(), f)?, wrench: force6(&format!("wrenches[{k}]"), w)? },
+                    _ => return Err(error(Kind::Data, format!("wrenches[{k}]: expected a (frame, 6-array) pair"))),
+                };
+                ws.push(w);
+            }
+        }
+        let inputs = StepInputs::new(seat).with_targets(tg).with_wrenches(&ws).with_sensed(sn);
+        let inner = &mut self.inner;
+        let out = py.detach(|| inner.step(dt, &inputs).cloned()).py()?;
+        Ok(HumanOutputs { inner: out })
+    }
+
+    /// The outputs of the last step (zeros before the first step; `set_state`, `reset` and
+    /// unpickling do not restore them: they are those of the last step this object took).
+    fn outputs(&self) -> HumanOutputs {
+        HumanOutputs { inner: self.inner.outputs().clone() }
+    }
+
+    /// `seat_from_frame` now: the pose of a frame (name or index) in the seat frame, 4×4.
+    fn frame_pose<'py>(&self, py: Python<'py>, frame: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let f = frame_key(self.inner.model(), frame)?;
+        Ok(pose_array(py, &self.inner.frame_pose(f).py()?))
+    }
+
+    /// The twist `[ω; v]` of a frame (name or index) now, relative to the seat, about the frame
+    /// origin, in seat axes [rad/s, m/s] (Pinocchio's LOCAL_WORLD_ALIGNED), shape (6,).
+    fn frame_velocity<'py>(&self, py: Python<'py>, frame: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let f = frame_key(self.inner.model(), frame)?;
+        Ok(motion_array(py, &self.inner.frame_velocity(f).py()?))
+    }
+
+    /// The whole body's centre of mass now, seat frame \[m\], and its mass \[kg\].
+    fn center_of_mass<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<f64>>, f64) {
+        let (c, m) = self.inner.center_of_mass();
+        (array1(py, c.as_slice()), m)
+    }
+
+    /// The current state (a copy: save it to restore later with `set_state`).
+    #[getter]
+    fn state(&self) -> HumanState {
+        HumanState { inner: self.inner.state().clone() }
+    }
+
+    /// Restores a saved state. Sizes (`ShapeError`) and finiteness (`NonFiniteError`) are checked
+    /// first; on an error the human is unchanged.
+    fn set_state(&mut self, state: &HumanState) -> PyResult<()> {
+        self.check_state(&state.inner)?;
+        self.inner.set_state(state.inner.clone()).py()
+    }
+
+    /// The name of entry `i` of the flat state `HumanState.x` (e.g. `'q[r_elbow_flex]'`,
+    /// `'RightArm K_a'`).
+    fn state_name(&self, i: usize) -> PyResult<String> {
+        let len = self.inner.state().x.len();
+        if i >= len {
+            return Err(error(Kind::OutOfRange, format!("state entry {i}: the state has {len} entries")));
+        }
+        Ok(self.inner.state_name(i))
+    }
+
+    /// Pickling: the construction arguments, then (state, integrator, ik_every).
+    #[allow(clippy::type_complexity)]
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>, (HumanState, &'static str, u64))> {
+        let a = &self.args;
+        let table = |t: &Option<toml::Table>| t.as_ref().map(|t| py_dict(py, t)).transpose();
+        let args = (a.stature_m, a.mass_kg, a.sex.clone(), a.body_toml.clone(), a.rest_posture.clone(), table(&a.control)?, table(&a.ik)?);
+        Ok((py.get_type::<Self>(), args.into_pyobject(py)?, (self.state(), self.integrator(), self.ik_every)))
+    }
+
+    /// Unpickling: restores `(state, integrator, ik_every)` from `__reduce__`.
+    fn __setstate__(&mut self, state: (PyRef<'_, HumanState>, String, i64)) -> PyResult<()> {
+        let (s, integrator, ik_every) = state;
+        self.check_state(&s.inner)?;
+        self.set_integrator(&integrator)?;
+        self.set_ik_every(ik_every)?;
+        self.inner.set_state(s.inner.clone()).py()
+    }
+
+    fn __repr__(&self) -> String {
+        let s = &self.args;
+        format!("Human(stature_m={:?}, mass_kg={:?}, sex={:?}, t={}, nv={})", s.stature_m, s.mass_kg, s.sex, self.inner.state().t, self.nv())
+    }
+}
+
+/// Registers the classes.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Human>()?;
+    m.add_class::<SeatMotion>()?;
+    m.add_class::<HumanState>()?;
+    m.add_class::<HumanOutputs>()?;
+    m.add_class::<LimbOutputs>()?;
+    Ok(())
+}
