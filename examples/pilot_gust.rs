@@ -17,7 +17,7 @@
 
 use dhm::record::{paper_figures, plot_panels, FigureSpec, PanelSpec, Recorder, SeriesSpec};
 use dhm::scenario::Scenario;
-use dhm::study::{run_condition, write_condition_outputs, ConditionRun, Peak};
+use dhm::study::{run_condition, write_condition_outputs};
 use std::io::Write;
 use std::path::Path;
 use std::process::ExitCode;
@@ -30,43 +30,6 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
-}
-
-/// Peak of |f(row)| over the rows and its time.
-fn peak(rec: &Recorder, f: impl Fn(&[f64]) -> f64) -> f64 {
-    (0..rec.len()).map(|i| f(rec.row(i)).abs()).fold(0.0, f64::max)
-}
-
-struct Summary {
-    name: String,
-    ail: Peak,
-    ele: Peak,
-    util: Peak,
-    roll: f64,
-    yaw: f64,
-    wall_s: f64,
-    rtf: f64,
-}
-
-fn summarise(run: &ConditionRun) -> Result<Summary, Box<dyn std::error::Error>> {
-    let rec = &run.recorder;
-    let c = |n: &str| rec.index_of(n).map(|j| j + 1);
-    let all = (f64::NEG_INFINITY, f64::INFINITY);
-    let [ail, ele] = run.peak_stick_deflection(all.0, all.1)?;
-    let util = run.peak_utilisation(all.0, all.1)?;
-    let phi = c("phi_rad")?;
-    let psi = c("psi_rad")?;
-    let psi0 = if rec.is_empty() { 0.0 } else { rec.row(0)[psi] };
-    Ok(Summary {
-        name: run.condition.name.clone(),
-        ail,
-        ele,
-        util,
-        roll: peak(rec, |r| r[phi]),
-        yaw: peak(rec, |r| r[psi] - psi0),
-        wall_s: run.wall_s,
-        rtf: run.real_time_factor(),
-    })
 }
 
 const USAGE: &str = "usage: pilot_gust [scenario.toml] [--gust-sweep A1,A2,...]";
@@ -154,21 +117,21 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         "condition", "|Δφ*_ail| [deg]", "at [s]", "|Δφ*_ele| [deg]", "at [s]", "util [%]", "at [s]", "joint", "|φ| [deg]", "|Δψ| [deg]", "wall [s]", "RTF"
     );
     for run in &runs {
-        let s = summarise(run)?;
+        let s = run.summary(f64::NEG_INFINITY, f64::INFINITY)?;
         println!(
             "{:<10} {:>16.2} {:>8.3} {:>16.2} {:>8.3} {:>9.1} {:>7.3} {:<18} {:>9.2} {:>8.2} {:>8.2} {:>6.1}",
-            s.name,
-            s.ail.value.to_degrees(),
-            s.ail.time_s,
-            s.ele.value.to_degrees(),
-            s.ele.time_s,
-            100.0 * s.util.value,
-            s.util.time_s,
-            s.util.joint,
-            s.roll.to_degrees(),
-            s.yaw.to_degrees(),
-            s.wall_s,
-            s.rtf
+            run.condition.name,
+            s.aileron.value.to_degrees(),
+            s.aileron.time_s,
+            s.elevator.value.to_degrees(),
+            s.elevator.time_s,
+            100.0 * s.utilisation.value,
+            s.utilisation.time_s,
+            s.utilisation.joint,
+            s.roll_rad.to_degrees(),
+            s.yaw_change_rad.to_degrees(),
+            run.wall_s,
+            run.real_time_factor()
         );
     }
     println!("\nwrote under {}:", out.display());

@@ -82,6 +82,45 @@ impl ConditionRun {
     }
 }
 
+/// The figures `cargo run --example pilot_gust` prints for a condition over a time window: the
+/// stick's peak deflections off its reference, the most loaded joint, the peak bank angle and
+/// the peak heading change (from the first recorded row).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// Peak |stick aileron angle − its reference| (rad).
+    pub aileron: Peak,
+    /// Peak |stick elevator angle − its reference| (rad).
+    pub elevator: Peak,
+    /// Peak |utilisation| of the recorded joints and which joint.
+    pub utilisation: Peak,
+    /// Peak |φ| (rad).
+    pub roll_rad: f64,
+    /// Peak |ψ − ψ(first row)| (rad).
+    pub yaw_change_rad: f64,
+}
+
+impl ConditionRun {
+    /// The summary over `[lo, hi]` s.
+    pub fn summary(&self, lo: f64, hi: f64) -> Result<Summary, CoupledError> {
+        let rec = &self.recorder;
+        let [aileron, elevator] = self.peak_stick_deflection(lo, hi)?;
+        let utilisation = self.peak_utilisation(lo, hi)?;
+        let phi = rec.index_of("phi_rad")? + 1;
+        let psi = rec.index_of("psi_rad")? + 1;
+        let psi0 = if rec.is_empty() { 0.0 } else { rec.row(0)[psi] };
+        Ok(Summary { aileron, elevator, utilisation, roll_rad: self.peak_of(lo, hi, |r| r[phi]).0, yaw_change_rad: self.peak_of(lo, hi, |r| r[psi] - psi0).0 })
+    }
+}
+
+/// One step of `sim`, recorded in `rec` as a condition's run records it: the values of
+/// [`CoupledSim::record_values`] (in `row`, reused) at the time of the step's start.
+pub fn step_recorded(sim: &mut CoupledSim, rec: &mut Recorder, row: &mut Vec<f64>) -> Result<(), CoupledError> {
+    let t = sim.step()?.t;
+    sim.record_values(row)?;
+    rec.push(t, row)?;
+    Ok(())
+}
+
 /// Runs one condition of a scenario for `scenario.n_steps()` steps, recording every step and,
 /// if `scene_every_n_steps > 0`, the 3D scene every that many steps. `progress(i, n)` is called
 /// every 1 % of the steps.
@@ -106,9 +145,7 @@ pub fn run_condition(
     let every = (n / 100).max(1);
     let t1 = std::time::Instant::now();
     for i in 0..n {
-        sim.step()?;
-        sim.record_values(&mut row)?;
-        rec.push(sim.sample().map_or(0.0, |s| s.t), &row)?;
+        step_recorded(&mut sim, &mut rec, &mut row)?;
         if scene_every_n_steps > 0 && i % scene_every_n_steps == 0 {
             sim.scene_poses(&mut poses);
             rec.push_scene(sim.time(), &poses)?;

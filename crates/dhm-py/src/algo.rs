@@ -3,14 +3,14 @@
 //! float64; spatial vectors `[angular; linear]`; external wrenches an `(n_bodies, 6)` array in
 //! body frames about the body origins.
 
-use crate::convert::{array1, finite_vector, flat_matrix, motion, pose, pose_array, vec3, wrenches};
+use crate::convert::{array1, array1_like, array2_like, finite_vector, flat_matrix, motion, pose, pose_array, vec3, wrenches};
 use crate::errors::{error, Kind, PyResultExt};
 use dhm_core::algo::{self, ReferenceFrame};
 use dhm_core::anthropometry::{BodyData, HumanModel, Sex, Subject};
 use dhm_core::math::Vec3;
 use dhm_core::spatial::Force;
 use dhm_core::FrameId;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyReadonlyArray2};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
 /// A kinematic tree (immutable): the built-in human of any stature, mass and sex, or a URDF.
@@ -216,30 +216,26 @@ impl BaseMotion {
     /// zero).
     #[new]
     #[pyo3(signature = (world_from_base=None, velocity=None, acceleration=None))]
-    fn new(
-        world_from_base: Option<PyReadonlyArray2<'_, f64>>,
-        velocity: Option<PyReadonlyArray1<'_, f64>>,
-        acceleration: Option<PyReadonlyArray1<'_, f64>>,
-    ) -> PyResult<Self> {
+    fn new(world_from_base: Option<&Bound<'_, PyAny>>, velocity: Option<&Bound<'_, PyAny>>, acceleration: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
         let mut b = dhm_core::BaseMotion::fixed(Vec3::zeros());
         if let Some(x) = world_from_base {
-            b.world_from_base = pose("world_from_base", &x)?;
+            b.world_from_base = pose("world_from_base", &array2_like("world_from_base", x)?)?;
         }
         if let Some(v) = velocity {
-            b.velocity = motion("velocity", &v)?;
+            b.velocity = motion("velocity", &array1_like("velocity", v)?)?;
         }
         if let Some(a) = acceleration {
-            b.acceleration = motion("acceleration", &a)?;
+            b.acceleration = motion("acceleration", &array1_like("acceleration", a)?)?;
         }
         Ok(Self { inner: b })
     }
     /// A base at rest at `world_from_base` (identity) in gravity `gravity` (world frame, m/s²).
     #[staticmethod]
     #[pyo3(signature = (gravity, world_from_base=None))]
-    fn fixed(gravity: PyReadonlyArray1<'_, f64>, world_from_base: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Self> {
-        let g = vec3("gravity", &gravity)?;
+    fn fixed(gravity: &Bound<'_, PyAny>, world_from_base: Option<&Bound<'_, PyAny>>) -> PyResult<Self> {
+        let g = vec3("gravity", &array1_like("gravity", gravity)?)?;
         let x = match world_from_base {
-            Some(x) => pose("world_from_base", &x)?,
+            Some(x) => pose("world_from_base", &array2_like("world_from_base", x)?)?,
             None => dhm_core::spatial::SpatialTransform::identity(),
         };
         Ok(Self { inner: dhm_core::BaseMotion::fixed_at(x, g) })
@@ -265,8 +261,8 @@ fn base_or_rest(base: Option<&BaseMotion>) -> dhm_core::BaseMotion {
     base.map_or(dhm_core::BaseMotion::fixed(Vec3::zeros()), |b| b.inner)
 }
 
-fn fext_of(model: &dhm_core::Model, fext: Option<PyReadonlyArray2<'_, f64>>) -> PyResult<Option<Vec<Force>>> {
-    fext.map(|f| wrenches("fext", &f, model.num_bodies())).transpose()
+fn fext_of(model: &dhm_core::Model, fext: Option<&Bound<'_, PyAny>>) -> PyResult<Option<Vec<Force>>> {
+    fext.map(|f| wrenches("fext", &array2_like("fext", f)?, model.num_bodies())).transpose()
 }
 
 fn frame_of(model: &dhm_core::Model, frame: &Bound<'_, PyAny>) -> PyResult<FrameId> {
@@ -283,9 +279,9 @@ fn frame_of(model: &dhm_core::Model, frame: &Bound<'_, PyAny>) -> PyResult<Frame
 /// Forward kinematics: body poses in `data` (see `Data.body_pose`, `frame_pose`).
 #[pyfunction]
 #[pyo3(signature = (model, data, q, base=None))]
-fn forward_kinematics(model: &Model, mut data: PyRefMut<'_, Data>, q: PyReadonlyArray1<'_, f64>, base: Option<&BaseMotion>) -> PyResult<()> {
+fn forward_kinematics(model: &Model, mut data: PyRefMut<'_, Data>, q: &Bound<'_, PyAny>, base: Option<&BaseMotion>) -> PyResult<()> {
     data.check(&model.inner)?;
-    let q = finite_vector("q", &q, model.inner.nv())?;
+    let q = finite_vector("q", &array1_like("q", q)?, model.inner.nv())?;
     algo::forward_kinematics(&model.inner, &mut data.inner, &base_or_rest(base), &q).py()?;
     algo::update_frame_placements(&model.inner, &mut data.inner);
     Ok(())
@@ -308,7 +304,7 @@ fn frame_jacobian<'py>(
     py: Python<'py>,
     model: &Model,
     mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
+    q: &Bound<'_, PyAny>,
     frame: &Bound<'_, PyAny>,
     reference: &str,
     base: Option<&BaseMotion>,
@@ -322,7 +318,7 @@ fn frame_jacobian<'py>(
         "local_world_aligned" => ReferenceFrame::LocalWorldAligned,
         _ => return Err(error(Kind::Data, format!("reference: expected 'world', 'local' or 'local_world_aligned', got '{reference}'"))),
     };
-    let q = finite_vector("q", &q, m.nv())?;
+    let q = finite_vector("q", &array1_like("q", q)?, m.nv())?;
     algo::forward_kinematics(m, &mut data.inner, &base_or_rest(base), &q).py()?;
     let j = algo::frame_jacobian(m, &mut data.inner, f, r);
     let flat: Vec<f64> = (0..6).flat_map(|i| (0..m.nv()).map(move |k| (i, k))).map(|(i, k)| j[(i, k)]).collect();
@@ -337,15 +333,19 @@ fn rnea<'py>(
     py: Python<'py>,
     model: &Model,
     mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
-    v: PyReadonlyArray1<'_, f64>,
-    a: PyReadonlyArray1<'_, f64>,
+    q: &Bound<'_, PyAny>,
+    v: &Bound<'_, PyAny>,
+    a: &Bound<'_, PyAny>,
     base: Option<&BaseMotion>,
-    fext: Option<PyReadonlyArray2<'_, f64>>,
+    fext: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let (q, v, a) = (finite_vector("q", &q, m.nv())?, finite_vector("v", &v, m.nv())?, finite_vector("a", &a, m.nv())?);
+    let (q, v, a) = (
+        finite_vector("q", &array1_like("q", q)?, m.nv())?,
+        finite_vector("v", &array1_like("v", v)?, m.nv())?,
+        finite_vector("a", &array1_like("a", a)?, m.nv())?,
+    );
     let fext = fext_of(m, fext)?;
     let tau = algo::rnea(m, &mut data.inner, &base_or_rest(base), &q, &v, &a, fext.as_deref()).py()?;
     Ok(array1(py, tau.as_slice()))
@@ -359,15 +359,19 @@ fn aba<'py>(
     py: Python<'py>,
     model: &Model,
     mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
-    v: PyReadonlyArray1<'_, f64>,
-    tau: PyReadonlyArray1<'_, f64>,
+    q: &Bound<'_, PyAny>,
+    v: &Bound<'_, PyAny>,
+    tau: &Bound<'_, PyAny>,
     base: Option<&BaseMotion>,
-    fext: Option<PyReadonlyArray2<'_, f64>>,
+    fext: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let (q, v, tau) = (finite_vector("q", &q, m.nv())?, finite_vector("v", &v, m.nv())?, finite_vector("tau", &tau, m.nv())?);
+    let (q, v, tau) = (
+        finite_vector("q", &array1_like("q", q)?, m.nv())?,
+        finite_vector("v", &array1_like("v", v)?, m.nv())?,
+        finite_vector("tau", &array1_like("tau", tau)?, m.nv())?,
+    );
     let fext = fext_of(m, fext)?;
     let ddq = algo::aba(m, &mut data.inner, &base_or_rest(base), &q, &v, &tau, fext.as_deref()).py()?;
     Ok(array1(py, ddq.as_slice()))
@@ -375,10 +379,10 @@ fn aba<'py>(
 
 /// The joint-space mass matrix M(q) [kg·m²], nv×nv.
 #[pyfunction]
-fn crba<'py>(py: Python<'py>, model: &Model, mut data: PyRefMut<'_, Data>, q: PyReadonlyArray1<'_, f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+fn crba<'py>(py: Python<'py>, model: &Model, mut data: PyRefMut<'_, Data>, q: &Bound<'_, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let q = finite_vector("q", &q, m.nv())?;
+    let q = finite_vector("q", &array1_like("q", q)?, m.nv())?;
     let mm = algo::crba(m, &mut data.inner, &q).py()?;
     let n = m.nv();
     let flat: Vec<f64> = (0..n * n).map(|k| mm[(k / n, k % n)]).collect();
@@ -392,14 +396,14 @@ fn nonlinear_effects<'py>(
     py: Python<'py>,
     model: &Model,
     mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
-    v: PyReadonlyArray1<'_, f64>,
+    q: &Bound<'_, PyAny>,
+    v: &Bound<'_, PyAny>,
     base: Option<&BaseMotion>,
-    fext: Option<PyReadonlyArray2<'_, f64>>,
+    fext: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<f64>>> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let (q, v) = (finite_vector("q", &q, m.nv())?, finite_vector("v", &v, m.nv())?);
+    let (q, v) = (finite_vector("q", &array1_like("q", q)?, m.nv())?, finite_vector("v", &array1_like("v", v)?, m.nv())?);
     let fext = fext_of(m, fext)?;
     let b = algo::nonlinear_effects(m, &mut data.inner, &base_or_rest(base), &q, &v, fext.as_deref()).py()?;
     Ok(array1(py, b.as_slice()))
@@ -408,33 +412,21 @@ fn nonlinear_effects<'py>(
 /// Kinetic energy [J] (the base's motion included).
 #[pyfunction]
 #[pyo3(signature = (model, data, q, v, base=None))]
-fn kinetic_energy(
-    model: &Model,
-    mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
-    v: PyReadonlyArray1<'_, f64>,
-    base: Option<&BaseMotion>,
-) -> PyResult<f64> {
+fn kinetic_energy(model: &Model, mut data: PyRefMut<'_, Data>, q: &Bound<'_, PyAny>, v: &Bound<'_, PyAny>, base: Option<&BaseMotion>) -> PyResult<f64> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let (q, v) = (finite_vector("q", &q, m.nv())?, finite_vector("v", &v, m.nv())?);
+    let (q, v) = (finite_vector("q", &array1_like("q", q)?, m.nv())?, finite_vector("v", &array1_like("v", v)?, m.nv())?);
     algo::kinetic_energy(m, &mut data.inner, &base_or_rest(base), &q, &v).py()
 }
 
 /// Potential energy −Σ mᵢ gᵀ cᵢ [J] in gravity `gravity` (world frame).
 #[pyfunction]
 #[pyo3(signature = (model, data, q, gravity, base=None))]
-fn potential_energy(
-    model: &Model,
-    mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
-    gravity: PyReadonlyArray1<'_, f64>,
-    base: Option<&BaseMotion>,
-) -> PyResult<f64> {
+fn potential_energy(model: &Model, mut data: PyRefMut<'_, Data>, q: &Bound<'_, PyAny>, gravity: &Bound<'_, PyAny>, base: Option<&BaseMotion>) -> PyResult<f64> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let q = finite_vector("q", &q, m.nv())?;
-    let g = vec3("gravity", &gravity)?;
+    let q = finite_vector("q", &array1_like("q", q)?, m.nv())?;
+    let g = vec3("gravity", &array1_like("gravity", gravity)?)?;
     algo::potential_energy(m, &mut data.inner, &base_or_rest(base), &q, &g).py()
 }
 
@@ -445,12 +437,12 @@ fn center_of_mass<'py>(
     py: Python<'py>,
     model: &Model,
     mut data: PyRefMut<'_, Data>,
-    q: PyReadonlyArray1<'_, f64>,
+    q: &Bound<'_, PyAny>,
     base: Option<&BaseMotion>,
 ) -> PyResult<(Bound<'py, PyArray1<f64>>, f64)> {
     data.check(&model.inner)?;
     let m = &model.inner;
-    let q = finite_vector("q", &q, m.nv())?;
+    let q = finite_vector("q", &array1_like("q", q)?, m.nv())?;
     let (c, mass) = algo::center_of_mass(m, &mut data.inner, &base_or_rest(base), &q).py()?;
     Ok((array1(py, c.as_slice()), mass))
 }

@@ -4,19 +4,23 @@
 use crate::errors::{error, Kind};
 use dhm_core::math::{DVec, Mat3, Vec3};
 use dhm_core::spatial::{Force, Motion, SpatialTransform};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
-/// A 1-D float64 array of length `n` (`None`: any length) as a vector; NaN is the caller's to
-/// check where it matters.
+/// A 1-D float64 array (any strides) of length `n` (`None`: any length) as a vector; NaN is the
+/// caller's to check where it matters.
 pub fn vector(name: &str, a: &PyReadonlyArray1<'_, f64>, n: Option<usize>) -> PyResult<DVec> {
-    let s = a.as_slice().map_err(|_| error(Kind::Shape, format!("{name}: the array must be contiguous")))?;
+    let len = a.len();
     if let Some(n) = n {
-        if s.len() != n {
-            return Err(error(Kind::Shape, format!("{name}: expected shape ({n},), got ({},)", s.len())));
+        if len != n {
+            return Err(error(Kind::Shape, format!("{name}: expected shape ({n},), got ({len},)")));
         }
     }
-    Ok(DVec::from_column_slice(s))
+    Ok(match a.as_slice() {
+        Ok(s) => DVec::from_column_slice(s),
+        Err(_) => DVec::from_iterator(len, a.as_array().iter().copied()),
+    })
 }
 
 /// The first non-finite entry of `v`, as a `NonFiniteError` naming `name` and the index.
@@ -44,6 +48,40 @@ pub fn vec3(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Vec3> {
 pub fn motion(name: &str, a: &PyReadonlyArray1<'_, f64>) -> PyResult<Motion> {
     let v = finite_vector(name, a, 6)?;
     Ok(Motion::new(Vec3::new(v[0], v[1], v[2]), Vec3::new(v[3], v[4], v[5])))
+}
+
+/// `obj` as a C-contiguous float64 array (any array-like: list, tuple, integer array, …).
+fn float_array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray>> {
+    let py = obj.py();
+    let np = py.import("numpy")?;
+    let kw = PyDict::new(py);
+    kw.set_item("dtype", "float64")?;
+    let a = np.call_method("ascontiguousarray", (obj,), Some(&kw)).map_err(|e| error(Kind::Data, format!("{name}: expected an array of numbers ({e})")))?;
+    a.cast_into::<PyUntypedArray>().map_err(|_| error(Kind::Data, format!("{name}: expected an array of numbers")))
+}
+
+/// A 1-D float64 array-like (a float64 array of any strides is taken as it is).
+pub fn array1_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
+    if let Ok(a) = obj.cast::<PyArray1<f64>>() {
+        return Ok(a.readonly());
+    }
+    let a = float_array(name, obj)?;
+    if a.ndim() != 1 {
+        return Err(error(Kind::Shape, format!("{name}: expected a 1-D array, got shape {:?}", a.shape())));
+    }
+    Ok(a.cast_into::<PyArray1<f64>>().map_err(PyErr::from)?.readonly())
+}
+
+/// A 2-D float64 array-like (a float64 array of any strides is taken as it is).
+pub fn array2_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
+    if let Ok(a) = obj.cast::<PyArray2<f64>>() {
+        return Ok(a.readonly());
+    }
+    let a = float_array(name, obj)?;
+    if a.ndim() != 2 {
+        return Err(error(Kind::Shape, format!("{name}: expected a 2-D array, got shape {:?}", a.shape())));
+    }
+    Ok(a.cast_into::<PyArray2<f64>>().map_err(PyErr::from)?.readonly())
 }
 
 /// A 2-D array's shape and row-major entries.

@@ -13,7 +13,7 @@
 //! released; a rejected input leaves the human as it was.
 
 use crate::algo::{body_data, human_model, Model};
-use crate::convert::{array1, finite, finite_vector, flat_matrix, force_array, motion_array, pose, pose_array};
+use crate::convert::{array1, array1_like, array2_like, finite, finite_vector, flat_matrix, force_array, motion_array, pose, pose_array};
 use crate::errors::{error, Kind, PyResultExt};
 use dhm_core::control::ControlParams;
 use dhm_core::human::{self as core, ExternalWrench, FrameKey, Integrator, StepInputs};
@@ -21,7 +21,7 @@ use dhm_core::ik::{IkSettings, IkStatus};
 use dhm_core::math::{DVec, Mat7, Vec3};
 use dhm_core::spatial::{Force, SpatialTransform};
 use dhm_core::FrameId;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMapping, PySequence, PyString, PyTuple, PyType};
 
@@ -34,34 +34,6 @@ const LIMB_NAMES: [&str; 4] = ["right arm", "left arm", "right leg", "left leg"]
 // ---------------------------------------------------------------------------------------------
 // Array-likes in
 // ---------------------------------------------------------------------------------------------
-
-/// `obj` as a C-contiguous float64 array (any array-like: list, tuple, integer array, …).
-fn float_array<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyUntypedArray>> {
-    let py = obj.py();
-    let np = py.import("numpy")?;
-    let kw = PyDict::new(py);
-    kw.set_item("dtype", "float64")?;
-    let a = np.call_method("ascontiguousarray", (obj,), Some(&kw)).map_err(|e| error(Kind::Data, format!("{name}: expected an array of numbers ({e})")))?;
-    a.cast_into::<PyUntypedArray>().map_err(|_| error(Kind::Data, format!("{name}: expected an array of numbers")))
-}
-
-/// A 1-D float64 array-like.
-fn array1_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray1<'py, f64>> {
-    let a = float_array(name, obj)?;
-    if a.ndim() != 1 {
-        return Err(error(Kind::Shape, format!("{name}: expected a 1-D array, got shape {:?}", a.shape())));
-    }
-    Ok(a.cast_into::<PyArray1<f64>>().map_err(PyErr::from)?.readonly())
-}
-
-/// A 2-D float64 array-like.
-fn array2_like<'py>(name: &str, obj: &Bound<'py, PyAny>) -> PyResult<PyReadonlyArray2<'py, f64>> {
-    let a = float_array(name, obj)?;
-    if a.ndim() != 2 {
-        return Err(error(Kind::Shape, format!("{name}: expected a 2-D array, got shape {:?}", a.shape())));
-    }
-    Ok(a.cast_into::<PyArray2<f64>>().map_err(PyErr::from)?.readonly())
-}
 
 /// A finite 3-vector from an array-like, or a number for all three components.
 fn vec3_or_scalar(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec3> {

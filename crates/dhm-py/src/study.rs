@@ -17,7 +17,7 @@ use crate::errors::{error, Kind, PyResultExt};
 use dhm::coupled::{CoupledError, CoupledSim};
 use dhm::record::Recorder;
 use dhm::scenario::Condition;
-use dhm::study::{ConditionRun, Peak};
+use dhm::study::{self, ConditionRun};
 use numpy::PyArray2;
 use pyo3::exceptions::PyImportError;
 use pyo3::prelude::*;
@@ -60,20 +60,11 @@ struct Stepper {
 }
 
 impl Stepper {
-    /// One step, recorded as `study::run_condition` records it: the sample's values with the
-    /// time at the start of the step.
-    fn step_recorded(&mut self) -> Result<(), CoupledError> {
-        let t = self.sim.step()?.t;
-        self.sim.record_values(&mut self.row)?;
-        self.recorder.push(t, &self.row)?;
-        Ok(())
-    }
-
     /// `n` recorded steps (those before a failing one stay recorded).
     fn advance(&mut self, n: usize) -> Result<(), CoupledError> {
         let t0 = Instant::now();
         self.recorder.reserve(n);
-        let result = (0..n).try_for_each(|_| self.step_recorded());
+        let result = (0..n).try_for_each(|_| study::step_recorded(&mut self.sim, &mut self.recorder, &mut self.row));
         self.wall_s += t0.elapsed().as_secs_f64();
         result
     }
@@ -124,27 +115,6 @@ fn window(t_from_s: Option<f64>, t_to_s: Option<f64>) -> PyResult<(f64, f64)> {
         return Err(error(Kind::Data, format!("window: need t_from_s <= t_to_s, got [{lo}, {hi}]")));
     }
     Ok((lo, hi))
-}
-
-/// The summary `cargo run --example pilot_gust` prints (`summarise`), over `[lo, hi]` s: the
-/// stick's peak deflections, the peak utilisation and its joint, the peak |φ| and |ψ − ψ(0)|.
-struct Summary {
-    ail: Peak,
-    ele: Peak,
-    util: Peak,
-    roll_rad: f64,
-    yaw_rad: f64,
-}
-
-fn summarise(run: &ConditionRun, lo: f64, hi: f64) -> Result<Summary, CoupledError> {
-    let rec = &run.recorder;
-    let [ail, ele] = run.peak_stick_deflection(lo, hi)?;
-    let util = run.peak_utilisation(lo, hi)?;
-    let phi = rec.index_of("phi_rad")? + 1;
-    let psi = rec.index_of("psi_rad")? + 1;
-    let psi0 = if rec.is_empty() { 0.0 } else { rec.row(0)[psi] };
-    let peak = |f: &dyn Fn(&[f64]) -> f64| (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).map(|r| f(r).abs()).fold(0.0, f64::max);
-    Ok(Summary { ail, ele, util, roll_rad: peak(&|r| r[phi]), yaw_rad: peak(&|r| r[psi] - psi0) })
 }
 
 #[pymethods]
@@ -398,18 +368,18 @@ impl Run {
     #[pyo3(signature = (t_from_s=None, t_to_s=None))]
     fn summary<'py>(&self, py: Python<'py>, t_from_s: Option<f64>, t_to_s: Option<f64>) -> PyResult<Bound<'py, PyDict>> {
         let (lo, hi) = window(t_from_s, t_to_s)?;
-        let s = summarise(&self.inner, lo, hi).py()?;
+        let s = self.inner.summary(lo, hi).py()?;
         let d = PyDict::new(py);
         d.set_item("condition", &self.inner.condition.name)?;
-        d.set_item("stick_aileron_deflection_peak_rad", s.ail.value)?;
-        d.set_item("stick_aileron_deflection_peak_time_s", s.ail.time_s)?;
-        d.set_item("stick_elevator_deflection_peak_rad", s.ele.value)?;
-        d.set_item("stick_elevator_deflection_peak_time_s", s.ele.time_s)?;
-        d.set_item("utilisation_peak_1", s.util.value)?;
-        d.set_item("utilisation_peak_time_s", s.util.time_s)?;
-        d.set_item("utilisation_peak_joint", s.util.joint)?;
+        d.set_item("stick_aileron_deflection_peak_rad", s.aileron.value)?;
+        d.set_item("stick_aileron_deflection_peak_time_s", s.aileron.time_s)?;
+        d.set_item("stick_elevator_deflection_peak_rad", s.elevator.value)?;
+        d.set_item("stick_elevator_deflection_peak_time_s", s.elevator.time_s)?;
+        d.set_item("utilisation_peak_1", s.utilisation.value)?;
+        d.set_item("utilisation_peak_time_s", s.utilisation.time_s)?;
+        d.set_item("utilisation_peak_joint", s.utilisation.joint)?;
         d.set_item("roll_peak_rad", s.roll_rad)?;
-        d.set_item("yaw_change_peak_rad", s.yaw_rad)?;
+        d.set_item("yaw_change_peak_rad", s.yaw_change_rad)?;
         d.set_item("wall_s", self.inner.wall_s)?;
         d.set_item("real_time_factor", self.inner.real_time_factor())?;
         Ok(d)

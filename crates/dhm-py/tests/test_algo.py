@@ -106,3 +106,18 @@ def test_bad_input_raises_the_documented_errors(human_model: dhm.Model) -> None:
     with pytest.raises(DhmError):
         dhm.Model.human(stature_m=4.0)
     assert issubclass(ShapeError, ValueError) and issubclass(UnknownNameError, LookupError)
+
+
+def test_array_likes_and_strided_views_are_accepted(human_model: dhm.Model, rng: np.random.Generator) -> None:
+    m = human_model
+    d = m.create_data()
+    states = rng.normal(size=(m.nv, 3))
+    q = np.ascontiguousarray(states[:, 0])
+    tau = dhm.rnea(m, d, q, np.zeros(m.nv), np.zeros(m.nv))
+    # A strided column view, a list and an integer array are converted, not rejected.
+    assert np.array_equal(dhm.rnea(m, d, states[:, 0], np.zeros(m.nv), np.zeros(m.nv)), tau)
+    assert np.array_equal(dhm.rnea(m, d, list(q), [0.0] * m.nv, np.zeros(m.nv, dtype=int)), tau)
+    with pytest.raises(ShapeError, match="q: expected a 1-D array"):
+        dhm.rnea(m, d, states, np.zeros(m.nv), np.zeros(m.nv))
+    with pytest.raises(DataError, match="q: expected an array of numbers"):
+        dhm.rnea(m, d, "q", np.zeros(m.nv), np.zeros(m.nv))

@@ -8,11 +8,12 @@ __all__: list[str] = []
 
 # --- algo ---
 # src/algo.rs: Model, Data, BaseMotion and the rigid-body algorithms. Spatial vectors are
-# [angular; linear]; poses 4×4 homogeneous matrices; array arguments must be float64 ndarrays.
+# [angular; linear]; poses 4×4 homogeneous matrices; array arguments are array-likes converted to
+# float64 (a float64 ndarray of any strides is used as it is).
 from typing import Literal, final
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 __all__ += [
     "__version__",
@@ -107,12 +108,12 @@ class BaseMotion:
 
     def __new__(
         cls,
-        world_from_base: NDArray[np.float64] | None = None,
-        velocity: NDArray[np.float64] | None = None,
-        acceleration: NDArray[np.float64] | None = None,
+        world_from_base: ArrayLike | None = None,
+        velocity: ArrayLike | None = None,
+        acceleration: ArrayLike | None = None,
     ) -> BaseMotion: ...
     @staticmethod
-    def fixed(gravity: NDArray[np.float64], world_from_base: NDArray[np.float64] | None = None) -> BaseMotion:
+    def fixed(gravity: ArrayLike, world_from_base: ArrayLike | None = None) -> BaseMotion:
         """A base at rest at `world_from_base` (identity) in gravity `gravity` (world frame, m/s²)."""
     @property
     def world_from_base(self) -> NDArray[np.float64]:
@@ -124,7 +125,7 @@ class BaseMotion:
     def acceleration(self) -> NDArray[np.float64]:
         """Spatial acceleration, gravity folded in, base axes."""
 
-def forward_kinematics(model: Model, data: Data, q: NDArray[np.float64], base: BaseMotion | None = None) -> None:
+def forward_kinematics(model: Model, data: Data, q: ArrayLike, base: BaseMotion | None = None) -> None:
     """Forward kinematics: body poses in `data` (see `Data.body_pose`, `frame_pose`)."""
 
 def frame_pose(model: Model, data: Data, frame: int | str) -> NDArray[np.float64]:
@@ -133,7 +134,7 @@ def frame_pose(model: Model, data: Data, frame: int | str) -> NDArray[np.float64
 def frame_jacobian(
     model: Model,
     data: Data,
-    q: NDArray[np.float64],
+    q: ArrayLike,
     frame: int | str,
     reference: Literal["world", "local", "local_world_aligned"] = "local_world_aligned",
     base: BaseMotion | None = None,
@@ -143,50 +144,50 @@ def frame_jacobian(
 def rnea(
     model: Model,
     data: Data,
-    q: NDArray[np.float64],
-    v: NDArray[np.float64],
-    a: NDArray[np.float64],
+    q: ArrayLike,
+    v: ArrayLike,
+    a: ArrayLike,
     base: BaseMotion | None = None,
-    fext: NDArray[np.float64] | None = None,
+    fext: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Inverse dynamics: τ [N·m], shape (nv,); `fext` is (n_bodies, 6) `[moment; force]` in body frames."""
 
 def aba(
     model: Model,
     data: Data,
-    q: NDArray[np.float64],
-    v: NDArray[np.float64],
-    tau: NDArray[np.float64],
+    q: ArrayLike,
+    v: ArrayLike,
+    tau: ArrayLike,
     base: BaseMotion | None = None,
-    fext: NDArray[np.float64] | None = None,
+    fext: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Forward dynamics: the joint accelerations under τ [rad/s²], shape (nv,)."""
 
-def crba(model: Model, data: Data, q: NDArray[np.float64]) -> NDArray[np.float64]:
+def crba(model: Model, data: Data, q: ArrayLike) -> NDArray[np.float64]:
     """The joint-space mass matrix M(q) [kg·m²], nv×nv."""
 
 def nonlinear_effects(
     model: Model,
     data: Data,
-    q: NDArray[np.float64],
-    v: NDArray[np.float64],
+    q: ArrayLike,
+    v: ArrayLike,
     base: BaseMotion | None = None,
-    fext: NDArray[np.float64] | None = None,
+    fext: ArrayLike | None = None,
 ) -> NDArray[np.float64]:
     """Nonlinear effects b = C(q, v) v + g(q) (and the external wrenches) [N·m], shape (nv,)."""
 
 def kinetic_energy(
-    model: Model, data: Data, q: NDArray[np.float64], v: NDArray[np.float64], base: BaseMotion | None = None
+    model: Model, data: Data, q: ArrayLike, v: ArrayLike, base: BaseMotion | None = None
 ) -> float:
     """Kinetic energy [J] (the base's motion included)."""
 
 def potential_energy(
-    model: Model, data: Data, q: NDArray[np.float64], gravity: NDArray[np.float64], base: BaseMotion | None = None
+    model: Model, data: Data, q: ArrayLike, gravity: ArrayLike, base: BaseMotion | None = None
 ) -> float:
     """Potential energy −Σ mᵢ gᵀ cᵢ [J] in gravity `gravity` (world frame)."""
 
 def center_of_mass(
-    model: Model, data: Data, q: NDArray[np.float64], base: BaseMotion | None = None
+    model: Model, data: Data, q: ArrayLike, base: BaseMotion | None = None
 ) -> tuple[NDArray[np.float64], float]:
     """The centre of mass (world frame) [m] and the total mass [kg]."""
 
