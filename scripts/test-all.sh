@@ -40,6 +40,6 @@ echo "check_mcap: $passed passed, $failed failed"
 
 # The Python module: one release build, installed into the venv, then its tests.
 rm -rf target/wheels
-"$venv/bin/maturin" build --release --quiet -m crates/dhm-py/Cargo.toml -o target/wheels -i "$venv/bin/python"
+"$venv/bin/maturin" build --quiet -m crates/dhm-py/Cargo.toml -o target/wheels -i "$venv/bin/python"
 "$venv/bin/pip" install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/dhm-*.whl
 (cd crates/dhm-py && "../../$venv/bin/python" -m pytest -q tests)
