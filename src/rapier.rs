@@ -307,7 +307,8 @@ impl RapierCoupling {
             .mass_properties(mprops)
             .build();
         let load_collider = colliders.insert_with_parent(carrier, seat_body, bodies);
-        let side = RapierSide { seat_body, body_from_seat, gravity, handles: Vec::new(), rigid_load, last_velocity: None, last_seat: None, applied: Vec::new() };
+        let side =
+            RapierSide { seat_body, body_from_seat, gravity, handles: Vec::new(), rigid_load, last_velocity: None, last_seat: None, applied: Vec::new() };
         Ok(Self { coupling: Coupling::default(), side, load_collider, segments: Vec::new() })
     }
 

@@ -121,7 +121,7 @@ def bench_rnea(repeat: int) -> tuple[float, Optional[float], Optional[float]]:
     base = dhm.BaseMotion.fixed(G)
     t_dhm = median_us(lambda: dhm.rnea(model, data, q, v, a, base=base), 20000, repeat)
     try:
-        import pinocchio as pin  # type: ignore[import-not-found]
+        import pinocchio as pin
     except ImportError:
         print("pinocchio is not installed (pip install pin): no Pinocchio row", file=sys.stderr)
         return t_dhm, None, None
@@ -158,7 +158,10 @@ def main(argv: Optional[list[str]] = None) -> int:
         ("pinocchio.rnea (same URDF)", t_pin, None),
     ]
     fmt = "{:<34} {:>14} {:>16} {:>16}"
-    num = lambda x: "n/a" if x is None else f"{x:.2f}"  # noqa: E731
+
+    def num(x: Optional[float]) -> str:
+        return "n/a" if x is None else f"{x:.2f}"
+
     print()
     print(fmt.format("benchmark", "Python [µs]", "Rust [µs]", "Python − Rust"))
     print(fmt.format("-" * 34, "-" * 14, "-" * 16, "-" * 16))

@@ -34,6 +34,12 @@ def test_a_users_script_type_checks_strictly_and_runs(tmp_path: Path) -> None:
     assert r.returncode == 0, r.stdout + r.stderr
 
 
+def test_the_examples_and_the_benchmark_type_check_strictly(tmp_path: Path) -> None:
+    # pyproject.toml's [tool.mypy] lets untyped third-party calls (dask, pinocchio) through.
+    r = run(["-m", "mypy", "--strict", "--cache-dir", str(tmp_path), "../../examples/python/sweep_dask.py", "bench/bench_python.py"])
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
 def test_the_stubs_match_the_built_module(tmp_path: Path) -> None:
     # stubtest reads no MYPY_CACHE_DIR: a config file keeps its cache out of the checkout.
     config = tmp_path / "mypy.ini"
