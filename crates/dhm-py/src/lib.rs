@@ -1,14 +1,15 @@
 //! The Python module `dhm` (its compiled part `dhm._dhm`): a thin layer over `dhm`, `dhm-core`
 //! and `aircraft` that converts arrays and errors and holds no physics of its own.
 //!
-//! | Python | Rust |
-//! | --- | --- |
-//! | `Model`, `Data`, `BaseMotion`, `rnea`, `aba`, `crba`, … | `dhm_core::{Model, Data, BaseMotion, algo}` |
-//! | `Aircraft`, `AircraftState`, `Controls`, `Wind`, `Trim`, `Mode`, … | `aircraft` ([`aircraft`]) |
-//! | `Scenario`, `Simulation`, `Run` | `dhm::{scenario, coupled::CoupledSim, study}` ([`study`]) |
+//! | Python | Rust | binding |
+//! | --- | --- | --- |
+//! | `Model`, `Data`, `BaseMotion`, `rnea`, `aba`, `crba`, … | `dhm_core::{Model, Data, BaseMotion, algo}` | `src/algo.rs` |
+//! | `Human`, `SeatMotion`, `HumanState`, `HumanOutputs` | `dhm_core::Human` | `src/human.rs` |
+//! | `Aircraft`, `AircraftState`, `Controls`, `Wind`, `Trim`, `Mode`, … | the `aircraft` crate | `src/aircraft.rs` |
+//! | `Scenario`, `Simulation`, `Run` | `dhm::{scenario, coupled::CoupledSim, study}` | `src/study.rs` |
 //!
-//! Errors map to `dhm.errors` in one place ([`errors`]); arrays are NumPy float64, shapes
-//! checked ([`convert`]).
+//! Errors map to `dhm.errors` in one place (`src/errors.rs`); arrays in are array-likes
+//! converted to float64 with their shapes checked, arrays out NumPy float64 (`src/convert.rs`).
 
 mod aircraft;
 mod algo;
