@@ -51,7 +51,7 @@ use crate::cockpit::{CockpitError, CockpitLayout, FrameMotion, Grip, GripWrench,
 use crate::coupling::{frame_motion, Coupling, GripLink, Host};
 use crate::frames;
 use crate::pilot::{RollController, StickReference};
-use crate::record::{FrameDef, Primitive, RecordError, Shape};
+use crate::record::{skeleton_primitives, FrameDef, Primitive, RecordError, Shape};
 use crate::scenario::{Condition, FeedForwardWrench, Scenario, ScenarioError};
 use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Trim, Wind};
 use dhm_core::algo;
@@ -643,7 +643,6 @@ impl CoupledSim {
             let parent = b.parent.map_or("human_base".to_string(), |p| model.bodies()[p.0].name.clone());
             frames.push(fd(&b.name, &parent));
         }
-        let skin = [0.85, 0.65, 0.5, 1.0];
         let mut prims = vec![
             Primitive {
                 frame: "aircraft".into(),
@@ -691,31 +690,7 @@ impl CoupledSim {
                 color: [0.35, 0.3, 0.25, 0.6],
             },
         ];
-        for (i, b) in model.bodies().iter().enumerate() {
-            let children: Vec<Vector3<f64>> =
-                model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
-            let mut k = 0;
-            for c in &children {
-                if c.norm() > 1e-3 {
-                    prims.push(Primitive {
-                        frame: b.name.clone(),
-                        id: format!("{}_{k}", b.name),
-                        shape: Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 },
-                        color: skin,
-                    });
-                    k += 1;
-                }
-            }
-            if k == 0 && b.inertia.mass > 0.0 {
-                let r = (b.inertia.com.norm() * 0.8).clamp(0.03, 0.1);
-                prims.push(Primitive {
-                    frame: b.name.clone(),
-                    id: format!("{}_0", b.name),
-                    shape: Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r.min(0.06) },
-                    color: skin,
-                });
-            }
-        }
+        prims.extend(skeleton_primitives(model));
         (frames, prims)
     }
 

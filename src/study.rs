@@ -42,17 +42,9 @@ impl ConditionRun {
         self.sim_s / self.wall_s.max(1e-12)
     }
 
-    /// Peak |f(row)| over the rows with time in `[lo, hi]` s (`row[0]` is the time).
+    /// Peak |f(row)| over the rows with time in `[lo, hi]` s, and when ([`Recorder::peak`]).
     fn peak_of(&self, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
-        let rec = &self.recorder;
-        (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
-            let v = f(r).abs();
-            if v > best.0 {
-                (v, r[0])
-            } else {
-                best
-            }
-        })
+        self.recorder.peak(lo, hi, f)
     }
 
     /// The most loaded joint over `[lo, hi]` s: the peak |utilisation| among the recorded

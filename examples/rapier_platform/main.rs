@@ -40,7 +40,7 @@ use dhm::cockpit::{Grip, GripWrench};
 use dhm::core::anthropometry::Limb;
 use dhm::core::spatial::Force;
 use dhm::core::{urdf, Human, HumanOutputs};
-use dhm::record::{FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
+use dhm::record::{skeleton_primitives, FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::collections::BTreeMap;
 use std::error::Error;
@@ -158,37 +158,8 @@ fn scene(human: &Human, platform_from_seat: &Isometry3<f64>, pivot_in_platform: 
             color: [0.2, 0.2, 0.2, 1.0],
         },
     ];
-    let skin = [0.85, 0.65, 0.5, 1.0];
-    for (i, b) in model.bodies().iter().enumerate() {
-        let children: Vec<Vector3<f64>> =
-            model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
-        let mut k = 0;
-        for c in &children {
-            if c.norm() > 1e-3 {
-                let shape = Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 };
-                prims.push(Primitive { frame: b.name.clone(), id: format!("{}_{k}", b.name), shape, color: skin });
-                k += 1;
-            }
-        }
-        if k == 0 && b.inertia.mass > 0.0 {
-            let r = (b.inertia.com.norm() * 0.8).clamp(0.03, 0.06);
-            let shape = Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r };
-            prims.push(Primitive { frame: b.name.clone(), id: format!("{}_0", b.name), shape, color: skin });
-        }
-    }
+    prims.extend(skeleton_primitives(model));
     (frames, prims)
-}
-
-/// Peak |f(row)| over the rows with time in `[lo, hi]`, and its time.
-fn peak(rec: &Recorder, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
-    (0..rec.len()).map(|i| rec.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
-        let v = f(r).abs();
-        if v > best.0 {
-            (v, r[0])
-        } else {
-            best
-        }
-    })
 }
 
 /// Mean of f(row) over the rows with time in `[lo, hi]`.
@@ -324,17 +295,17 @@ fn run() -> Result<(), Box<dyn Error>> {
     let z_pre = mean(&rec, pre.0, pre.1, |r| r[z]);
     let lever_pre = mean(&rec, pre.0, pre.1, |r| r[lev]);
     let norm3 = |r: &[f64], a: usize, b: usize, c: usize| (r[a] * r[a] + r[b] * r[b] + r[c] * r[c]).sqrt();
-    let (dz, t_dz) = peak(&rec, after.0, after.1, |r| r[z] - z_pre);
-    let (acc, t_acc) = peak(&rec, after.0, after.1, |r| r[az]);
-    let (dlev, t_dlev) = peak(&rec, after.0, after.1, |r| r[lev] - lever_pre);
-    let (fg, t_fg) = peak(&rec, all.0, all.1, |r| norm3(r, gx, gy, gz));
+    let (dz, t_dz) = rec.peak(after.0, after.1, |r| r[z] - z_pre);
+    let (acc, t_acc) = rec.peak(after.0, after.1, |r| r[az]);
+    let (dlev, t_dlev) = rec.peak(after.0, after.1, |r| r[lev] - lever_pre);
+    let (fg, t_fg) = rec.peak(all.0, all.1, |r| norm3(r, gx, gy, gz));
     let fg_pre = mean(&rec, pre.0, pre.1, |r| norm3(r, gx, gy, gz));
-    let (fs, t_fs) = peak(&rec, all.0, all.1, |r| norm3(r, sx, sy, sz));
+    let (fs, t_fs) = rec.peak(all.0, all.1, |r| norm3(r, sx, sy, sz));
     let fs_pre = mean(&rec, pre.0, pre.1, |r| norm3(r, sx, sy, sz));
     let (mut util, mut t_util, mut util_joint) = (0.0, 0.0, String::new());
     for name in &arm_names {
         let j = c(&format!("{name}_util_1"))?;
-        let (u, tu) = peak(&rec, all.0, all.1, |r| r[j]);
+        let (u, tu) = rec.peak(all.0, all.1, |r| r[j]);
         if u > util {
             (util, t_util, util_joint) = (u, tu, name.clone());
         }

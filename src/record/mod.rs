@@ -37,6 +37,32 @@ use std::path::Path;
 pub const UNIT_SUFFIXES: &[&str] =
     &["_rad", "_rad_s", "_rad_s2", "_deg", "_deg_s", "_m", "_mps", "_mps2", "_N", "_Nm", "_Nms_rad", "_Nm_rad", "_s", "_1", "_pct", "_kg", "_g", "_Pa"];
 
+/// The segments of a body model as capsules fixed to its body frames (the frames named as the
+/// bodies): one from a body's origin to each child joint, or, for a leaf with mass, one along
+/// twice its centre of mass.
+pub fn skeleton_primitives(model: &dhm_core::Model) -> Vec<Primitive> {
+    let skin = [0.85, 0.65, 0.5, 1.0];
+    let mut prims = Vec::new();
+    for (i, b) in model.bodies().iter().enumerate() {
+        let children: Vec<Vector3<f64>> =
+            model.bodies().iter().filter(|c| c.parent.map(|p| p.0) == Some(i)).map(|c| c.joint.parent_from_joint.translation).collect();
+        let mut k = 0;
+        for c in &children {
+            if c.norm() > 1e-3 {
+                let shape = Shape::Capsule { a: Vector3::zeros(), b: *c, radius: 0.035 };
+                prims.push(Primitive { frame: b.name.clone(), id: format!("{}_{k}", b.name), shape, color: skin });
+                k += 1;
+            }
+        }
+        if k == 0 && b.inertia.mass > 0.0 {
+            let r = (b.inertia.com.norm() * 0.8).clamp(0.03, 0.06);
+            let shape = Shape::Capsule { a: Vector3::zeros(), b: b.inertia.com * 2.0, radius: r };
+            prims.push(Primitive { frame: b.name.clone(), id: format!("{}_0", b.name), shape, color: skin });
+        }
+    }
+    prims
+}
+
 /// Errors of the recorder.
 #[derive(Debug, thiserror::Error)]
 pub enum RecordError {
@@ -222,6 +248,18 @@ impl Recorder {
     pub fn row(&self, i: usize) -> &[f64] {
         let w = self.names.len() + 1;
         &self.rows[i * w..(i + 1) * w]
+    }
+
+    /// Peak |f(row)| over the rows with time in `[lo, hi]` s (`row[0]` is the time), and when.
+    pub fn peak(&self, lo: f64, hi: f64, f: impl Fn(&[f64]) -> f64) -> (f64, f64) {
+        (0..self.len()).map(|i| self.row(i)).filter(|r| (lo..=hi).contains(&r[0])).fold((0.0, 0.0), |best, r| {
+            let v = f(r).abs();
+            if v > best.0 {
+                (v, r[0])
+            } else {
+                best
+            }
+        })
     }
 
     /// The time column (s).
