@@ -102,19 +102,18 @@ fn finite_iso(what: &str, x: &Isometry3<f64>) -> Result<(), RapierError> {
     }
 }
 
-fn body<'a>(bodies: &'a RigidBodySet, what: &str, h: RigidBodyHandle) -> Result<&'a RigidBody, RapierError> {
-    bodies.get(h).ok_or_else(|| RapierError::MissingBody { what: what.into(), handle: h })
+/// The body of `h`, or an error naming it (`what`, built only when it is missing).
+fn body(bodies: &RigidBodySet, h: RigidBodyHandle, what: impl FnOnce() -> String) -> Result<&RigidBody, RapierError> {
+    bodies.get(h).ok_or_else(|| RapierError::MissingBody { what: what(), handle: h })
 }
 
 fn world_from_body(rb: &RigidBody) -> Isometry3<f64> {
     (*rb.position()).into()
 }
 
+/// The velocity of the point of `rb` at `p_world` (rapier's `velocity_at_point`), world frame.
 fn velocity_at(rb: &RigidBody, p_world: &Vector3<f64>) -> Vector3<f64> {
-    let com: Vector3<f64> = rb.center_of_mass().into();
-    let v: Vector3<f64> = rb.linvel().into();
-    let w: Vector3<f64> = rb.angvel().into();
-    v + w.cross(&(p_world - com))
+    rb.velocity_at_point((*p_world).into()).into()
 }
 
 /// The seat origin's velocity and the seat body's angular velocity, world frame.
@@ -137,17 +136,19 @@ struct RapierSide {
     /// What this coupling added to each body last step: (body, force, torque about its centre
     /// of mass), world frame.
     applied: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)>,
+    /// The buffer of this step's wrenches (swapped with `applied`).
+    next: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)>,
 }
 
 impl RapierSide {
     fn world_from_seat(&self, bodies: &RigidBodySet) -> Result<Isometry3<f64>, RapierError> {
-        Ok(world_from_body(body(bodies, "seat", self.seat_body)?) * self.body_from_seat)
+        Ok(world_from_body(body(bodies, self.seat_body, || "seat".into())?) * self.body_from_seat)
     }
 
     /// The seat's motion from the last step's finite differences (module doc), and the seat
     /// origin's velocity and the body's angular velocity now (world) for the next ones.
     fn seat_motion(&self, bodies: &RigidBodySet, dt: f64) -> Result<(SeatMotion, SeatVelocity), RapierError> {
-        let rb = body(bodies, "seat", self.seat_body)?;
+        let rb = body(bodies, self.seat_body, || "seat".into())?;
         let world_from_seat = world_from_body(rb) * self.body_from_seat;
         let v = velocity_at(rb, &world_from_seat.translation.vector);
         let w: Vector3<f64> = rb.angvel().into();
@@ -167,8 +168,8 @@ impl RapierSide {
     /// Handle `index`'s pose and velocity relative to the seat, seat axes.
     fn handle_motion(&self, bodies: &RigidBodySet, index: usize) -> Result<FrameMotion, RapierError> {
         let h = self.handles.get(index).ok_or(RapierError::Handle { index, len: self.handles.len() })?;
-        let rb = body(bodies, &format!("handle {index}"), h.body)?;
-        let seat_rb = body(bodies, "seat", self.seat_body)?;
+        let rb = body(bodies, h.body, || format!("handle {index}"))?;
+        let seat_rb = body(bodies, self.seat_body, || "seat".into())?;
         let world_from_seat = world_from_body(seat_rb) * self.body_from_seat;
         let world_from_handle = world_from_body(rb) * h.body_from_handle;
         let (p, ps) = (world_from_handle.translation.vector, world_from_seat.translation.vector);
@@ -188,7 +189,7 @@ impl RapierSide {
         let seat = self.world_from_seat(bodies)?;
         finite_iso("seat pose in the world", &seat)?;
         for (k, h) in self.handles.iter().enumerate() {
-            let x = world_from_body(body(bodies, &format!("handle {k}"), h.body)?) * h.body_from_handle;
+            let x = world_from_body(body(bodies, h.body, || format!("handle {k}"))?) * h.body_from_handle;
             finite_iso(&format!("handle {k} pose in the world"), &x)?;
         }
         Ok(())
@@ -233,43 +234,45 @@ impl Host for RapierHost<'_> {
         let a0 = Motion::new(self.seat.angular_acceleration, self.seat.specific_force);
         let i = &side.rigid_load;
         let w = *seat_reaction + i.mul_motion(&a0) + v0.cross_force(&i.mul_motion(&v0));
-        let mut wrenches = vec![(side.seat_body, world_from_seat.translation.vector, r * w.linear, r * w.angular)];
-        for (l, g) in links.iter().zip(grips) {
-            let h = side.handles.get(l.handle).ok_or(RapierError::Handle { index: l.handle, len: side.handles.len() })?;
-            let rb = body(self.bodies, &format!("handle {}", l.handle), h.body)?;
-            let p = (world_from_body(rb) * h.body_from_handle).translation.vector;
-            wrenches.push((h.body, p, r * g.force_on_stick, r * g.torque_on_stick));
-        }
-        // Per body: force, and torque about its centre of mass; then add the change.
-        let mut per_body: Vec<(RigidBodyHandle, Vector3<f64>, Vector3<f64>)> = Vec::new();
-        for (b, p, f, t) in wrenches {
-            let com: Vector3<f64> = body(self.bodies, "wrench target", b)?.center_of_mass().into();
+        // Per body: force, and torque about its centre of mass (buffers reused step to step).
+        let mut next = std::mem::take(&mut side.next);
+        next.clear();
+        let mut add = |b: RigidBodyHandle, p: Vector3<f64>, f: Vector3<f64>, t: Vector3<f64>| -> Result<(), RapierError> {
+            let com: Vector3<f64> = body(self.bodies, b, || "wrench target".into())?.center_of_mass().into();
             let t_com = t + (p - com).cross(&f);
-            match per_body.iter_mut().find(|e| e.0 == b) {
+            match next.iter_mut().find(|e| e.0 == b) {
                 Some(e) => {
                     e.1 += f;
                     e.2 += t_com;
                 }
-                None => per_body.push((b, f, t_com)),
+                None => next.push((b, f, t_com)),
             }
+            Ok(())
+        };
+        add(side.seat_body, world_from_seat.translation.vector, r * w.linear, r * w.angular)?;
+        for (l, g) in links.iter().zip(grips) {
+            let h = side.handles.get(l.handle).ok_or(RapierError::Handle { index: l.handle, len: side.handles.len() })?;
+            let rb = body(self.bodies, h.body, || format!("handle {}", l.handle))?;
+            let p = (world_from_body(rb) * h.body_from_handle).translation.vector;
+            add(h.body, p, r * g.force_on_stick, r * g.torque_on_stick)?;
         }
-        for (b, f, t) in &per_body {
+        // Add the change from last step; bodies no longer pushed get their last wrench taken back.
+        for (b, f, t) in &next {
             let (f0, t0) = side.applied.iter().find(|e| e.0 == *b).map_or((Vector3::zeros(), Vector3::zeros()), |e| (e.1, e.2));
             if let Some(rb) = self.bodies.get_mut(*b) {
                 rb.add_force((f - f0).into(), true);
                 rb.add_torque((t - t0).into(), true);
             }
         }
-        // Bodies this coupling no longer pushes get their last wrench taken back.
         for (b, f0, t0) in &side.applied {
-            if !per_body.iter().any(|e| e.0 == *b) {
+            if !next.iter().any(|e| e.0 == *b) {
                 if let Some(rb) = self.bodies.get_mut(*b) {
                     rb.add_force((-f0).into(), true);
                     rb.add_torque((-t0).into(), true);
                 }
             }
         }
-        side.applied = per_body;
+        side.next = std::mem::replace(&mut side.applied, next);
         Ok(())
     }
 }
@@ -290,7 +293,7 @@ impl RapierCoupling {
         if !gravity.iter().all(|g| g.is_finite()) {
             return Err(RapierError::NonFinite { what: "gravity".into(), value: format!("{gravity:?}") });
         }
-        body(bodies, "seat", seat_body)?;
+        body(bodies, seat_body, || "seat".into())?;
         // The composite inertia of the body in its current posture, seat frame.
         let mut rigid_load = Inertia::zero();
         for (b, x) in human.model().bodies().iter().zip(&human.kinematics().world_from_body) {
@@ -307,8 +310,17 @@ impl RapierCoupling {
             .mass_properties(mprops)
             .build();
         let load_collider = colliders.insert_with_parent(carrier, seat_body, bodies);
-        let side =
-            RapierSide { seat_body, body_from_seat, gravity, handles: Vec::new(), rigid_load, last_velocity: None, last_seat: None, applied: Vec::new() };
+        let side = RapierSide {
+            seat_body,
+            body_from_seat,
+            gravity,
+            handles: Vec::new(),
+            rigid_load,
+            last_velocity: None,
+            last_seat: None,
+            applied: Vec::new(),
+            next: Vec::new(),
+        };
         Ok(Self { coupling: Coupling::default(), side, load_collider, segments: Vec::new() })
     }
 
@@ -363,7 +375,7 @@ impl RapierCoupling {
         grip: Grip,
     ) -> Result<usize, RapierError> {
         finite_iso("grip point body_from_handle", &body_from_handle)?;
-        body(bodies, "grip", handle_body)?;
+        body(bodies, handle_body, || "grip".into())?;
         let index = self.side.handles.len();
         let mut link = GripLink::new(human, frame, index, grip)?;
         self.side.handles.push(RapierHandle { body: handle_body, body_from_handle });
