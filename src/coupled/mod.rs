@@ -1,6 +1,6 @@
 //! The pilot in the loop: the human, the stick, the grip, the roll controller and the aircraft
 //! advanced together with one fixed step (paper III-B, `DESIGN.md` "The pilot in the loop").
-//! The aircraft with its stick is one [`Host`] of the generic [`crate::coupling`]
+//! The aircraft with its stick is one [`Host`](crate::coupling::Host) of the generic [`crate::coupling`]
 //! ([`AircraftHost`]); this module adds what is the study's own: the cognitive roll controller,
 //! the seat back and harness, the settling, the recorded channels and the 3D scene.
 //!
@@ -9,13 +9,13 @@
 //! 2. cognitive level: the roll PID ([`RollController`]) sets `φ*_ail,ref` from φ and p;
 //!    `φ*_ele,ref = 0`;
 //! 3. stick kinematics: the grip frame of the stick at the reference angles, in the pelvis
-//!    frame, is the right hand's IK target ([`CockpitLayout::pelvis_from_stick_grip`]); left hand
+//!    frame, is the right hand's IK target ([`CockpitLayout::pelvis_from_stick_grip`](crate::cockpit::CockpitLayout::pelvis_from_stick_grip)); left hand
 //!    and feet hold their rest targets (the cockpit's rest poses);
 //! 4. the human ([`Coupling::step`]): the seat's motion from the aircraft at the start of the
 //!    step, the grip wrench on `r_grip` and the seat back's or harness's force on the thorax
 //!    ([`Restraint`], from the state at the start of the step); the arm's feed-forward senses
-//!    the whole grip wrench or, with [`FeedForwardWrench::StickLoad`], only its load part
-//!    ([`crate::cockpit::Stick::load_force`], through [`Host::sensed_load`]);
+//!    the whole grip wrench or, with [`FeedForwardWrench::StickLoad`](crate::scenario::FeedForwardWrench::StickLoad), only its load part
+//!    ([`crate::cockpit::Stick::load_force`], through [`Host::sensed_load`](crate::coupling::Host::sensed_load));
 //! 5. grip: the spring-damper wrench ([`crate::cockpit::Grip`]) between the hand's grasp frame
 //!    and the stick grip, from the states at the start of the step, acts on the hand (4) and,
 //!    equal and opposite, on the stick (6); it is held over the step (an explicit, Jacobi-type
@@ -28,11 +28,11 @@
 //!
 //! # Frames
 //! * The human's base frame is the **pelvis** (x fwd, y left, z up; rigidly attached to the
-//!   seat: [`CockpitLayout::seat_from_pelvis`]). Targets, wrenches and the seat's motion are
+//!   seat: [`CockpitLayout::seat_from_pelvis`](crate::cockpit::CockpitLayout::seat_from_pelvis)). Targets, wrenches and the seat's motion are
 //!   given to the human in pelvis axes.
 //! * The seat's motion is the aircraft's at the pelvis origin ([`aircraft::Aircraft::seat_motion`],
-//!   FRD) re-expressed in pelvis axes ([`CockpitLayout::seat_motion_in_pelvis`]) as a
-//!   [`SeatMotion`]: ω, ω̇ and the specific force; the 67 m/s of flight do not enter.
+//!   FRD) re-expressed in pelvis axes ([`CockpitLayout::seat_motion_in_pelvis`](crate::cockpit::CockpitLayout::seat_motion_in_pelvis)) as a
+//!   [`SeatMotion`](dhm_core::SeatMotion): ω, ω̇ and the specific force; the 67 m/s of flight do not enter.
 //! * The grip wrench is formed in the pelvis frame (both frames' poses and velocities relative to
 //!   the aircraft) and rotated to seat axes for the stick.
 //! * The seat reaction is not applied to the aircraft: Airplane A's mass and inertia include
@@ -47,20 +47,25 @@
 //! is released. After that, with zero gust, the aircraft stays trimmed and the stick on its
 //! reference (tests/pilot_gust.rs).
 
-use crate::cockpit::{CockpitError, CockpitLayout, FrameMotion, Grip, GripWrench, Restraint, Stick, StickInputs, StickState, StickTrim};
-use crate::coupling::{frame_motion, Coupling, GripLink, Host};
-use crate::frames;
+mod host;
+mod record;
+
+pub use host::AircraftHost;
+pub use record::{Channel, JointPart, CHANNELS};
+
+use crate::cockpit::{CockpitError, Grip, GripWrench, Restraint, Stick, StickState, StickTrim};
+use crate::coupling::{frame_motion, Coupling, GripLink};
 use crate::pilot::{RollController, StickReference};
-use crate::record::{skeleton_primitives, FrameDef, Primitive, RecordError, Shape};
-use crate::scenario::{Condition, FeedForwardWrench, Scenario, ScenarioError};
-use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Trim, Wind};
+use crate::record::RecordError;
+use crate::scenario::{Condition, Scenario, ScenarioError};
+use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Wind};
 use dhm_core::algo;
 use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
 use dhm_core::ik::IkStatus;
 use dhm_core::math::{first_out_of_range, Bound};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, HumanOutputs, IkSettings, ModelError, SeatMotion, StepInputs};
-use nalgebra::{Isometry3, Translation3, Vector3};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError, StepInputs};
+use nalgebra::{Isometry3, Vector3};
 
 /// Errors of the coupled simulation.
 #[derive(Debug, thiserror::Error)]
@@ -150,135 +155,6 @@ pub struct Sample {
     pub load_factor: f64,
     /// Gust speed along its direction (m/s).
     pub gust_mps: f64,
-}
-
-/// What the aircraft knows at the start of a step: the seat's motion and what the stick and
-/// the recording need of the same aircraft derivative.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct StepStart {
-    /// The seat's motion at the pelvis, pelvis axes.
-    seat: SeatMotion,
-    /// Specific force at the stick pivot, seat axes (m/s²).
-    specific_force_at_pivot: Vector3<f64>,
-    /// Load factor at the cg (g).
-    load_factor: f64,
-    air: AirData,
-    controls: Controls,
-    hinge: HingeMoments,
-}
-
-/// The aircraft with its centre stick as the human's [`Host`]: one handle (0, the stick grip),
-/// the seat at the pelvis. The human's base frame is the pelvis.
-pub struct AircraftHost {
-    /// The aircraft model.
-    pub aircraft: Aircraft,
-    /// The trim it starts from.
-    pub trim: Trim,
-    /// The wind (the gust).
-    pub wind: Wind,
-    /// The aircraft's state.
-    pub state: AircraftState,
-    /// The cockpit layout.
-    pub layout: CockpitLayout,
-    /// The stick (zero at the trimmed surfaces).
-    pub stick: Stick,
-    /// The stick's state.
-    pub stick_state: StickState,
-    /// What the pilot's arm feeds forward of the grip wrench.
-    pub feedforward_wrench: FeedForwardWrench,
-    start: Option<StepStart>,
-    /// This step's grip wrench, cockpit seat axes.
-    grip: GripWrench,
-}
-
-impl AircraftHost {
-    /// The controls the stick currently commands (clamped to the surface limits).
-    pub fn controls(&self) -> Controls {
-        self.stick.controls(&self.stick_state, &self.trim.controls).clamped(&self.aircraft.airframe.limits)
-    }
-
-    /// Evaluates the aircraft at the start of a step (the seat's motion for the human, the
-    /// specific force at the stick pivot, the hinge moments, air data).
-    fn begin_step(&mut self) -> Result<StepStart, CoupledError> {
-        let controls = self.controls();
-        let d = self.aircraft.derivatives(self.state.time_s, &self.state, &controls, &self.wind)?;
-        let at_pelvis = self.aircraft.seat_motion(&self.state, &d, &self.layout.pelvis_origin_in_body());
-        let pm = self.layout.seat_motion_in_pelvis(&at_pelvis);
-        let seat = SeatMotion { angular_velocity: pm.omega, angular_acceleration: pm.omega_dot, specific_force: pm.specific_force };
-        let pivot_body = (self.layout.body_from_seat() * nalgebra::Point3::from(self.stick.params.pivot_in_seat)).coords;
-        let at_pivot = self.aircraft.seat_motion(&self.state, &d, &pivot_body);
-        let at_cg = self.aircraft.seat_motion(&self.state, &d, &Vector3::zeros());
-        let load_factor = -at_cg.specific_force_body.z / self.aircraft.gravity_mps2;
-        let air = match d.air {
-            Some(a) => a,
-            None => self.aircraft.air_data(self.state.time_s, &self.state, &self.wind)?,
-        };
-        let hinge = self.aircraft.hinge_moments(&self.state, &controls, &self.wind)?;
-        let start = StepStart { seat, specific_force_at_pivot: frames::body_to_human(&at_pivot.specific_force_body), load_factor, air, controls, hinge };
-        self.start = Some(start);
-        Ok(start)
-    }
-
-    /// The stick's RK4 step with this step's grip wrench, hinge moments and pivot acceleration.
-    fn advance_stick(&mut self, dt: f64, t: f64, start: &StepStart) -> Result<(), CoupledError> {
-        let u = StickInputs {
-            grip_force_in_seat: self.grip.force_on_stick,
-            grip_torque_in_seat: self.grip.torque_on_stick,
-            hinge: start.hinge,
-            specific_force_in_seat: start.specific_force_at_pivot,
-        };
-        let next = self.stick.step_rk4(dt, &self.stick_state, &u);
-        if !next.to_array().iter().all(|v| v.is_finite()) {
-            return Err(CoupledError::Invalid { key: "stick state".into(), why: format!("non-finite at t = {t} s: {next:?}") });
-        }
-        self.stick_state = next;
-        Ok(())
-    }
-
-    fn check_handle(handle: usize) -> Result<(), CoupledError> {
-        match handle {
-            0 => Ok(()),
-            _ => Err(CoupledError::Invalid { key: "handle".into(), why: format!("the aircraft has one handle (0, the stick grip), got {handle}") }),
-        }
-    }
-}
-
-impl Host for AircraftHost {
-    type Error = CoupledError;
-
-    fn seat_motion(&self) -> Result<SeatMotion, CoupledError> {
-        self.start.map(|s| s.seat).ok_or_else(|| CoupledError::Invalid { key: "seat motion".into(), why: "no step begun".into() })
-    }
-
-    fn handle_motion(&self, handle: usize) -> Result<FrameMotion, CoupledError> {
-        Self::check_handle(handle)?;
-        let pelvis_from_seat = self.layout.pelvis_from_seat();
-        let gs = self.stick.grip_motion_in_seat(&self.stick_state);
-        Ok(FrameMotion {
-            pose: pelvis_from_seat * gs.pose,
-            linear_velocity: pelvis_from_seat.rotation * gs.linear_velocity,
-            angular_velocity: pelvis_from_seat.rotation * gs.angular_velocity,
-        })
-    }
-
-    fn sensed_load(&self, _handle: usize, grip: &GripWrench) -> Option<Vector3<f64>> {
-        match self.feedforward_wrench {
-            FeedForwardWrench::Measured => None,
-            FeedForwardWrench::StickLoad => {
-                let w = grip.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
-                let tau = self.stick.grip_torques(&self.stick_state, &w.force_on_stick, &w.torque_on_stick);
-                Some(self.layout.pelvis_from_seat().rotation * -self.stick.load_force(&self.stick_state, tau))
-            }
-        }
-    }
-
-    fn apply(&mut self, links: &[GripLink], grips: &[GripWrench], _seat_reaction: &Force) -> Result<(), CoupledError> {
-        for (l, w) in links.iter().zip(grips) {
-            Self::check_handle(l.handle)?;
-            self.grip = w.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
-        }
-        Ok(())
-    }
 }
 
 /// The coupled pilot–stick–aircraft system of one condition.
@@ -594,175 +470,7 @@ impl CoupledSim {
         }
         Ok(())
     }
-
-    /// The names of the recorded channels (JSBSim-like, unit suffixes), in the order of
-    /// [`CoupledSim::record_values`] ([`CHANNELS`]).
-    pub fn channel_names(&self) -> Vec<String> {
-        let mut n = Vec::new();
-        for c in CHANNELS {
-            match c {
-                Channel::Sample(name, _) => n.push(name.to_string()),
-                Channel::ArmJoints(parts) => {
-                    for dof in Limb::RightArm.dof_names() {
-                        n.extend(parts.iter().map(|(part, _)| format!("{dof}_{part}")));
-                    }
-                }
-            }
-        }
-        n
-    }
-
-    /// The values of [`CoupledSim::channel_names`] for the last sample (the grip wrench is the
-    /// force and torque on the hand, seat axes).
-    pub fn record_values(&self, out: &mut Vec<f64>) -> Result<(), CoupledError> {
-        let s = self.sample.as_ref().ok_or_else(|| CoupledError::Invalid { key: "record".into(), why: "no step taken yet".into() })?;
-        out.clear();
-        let o = self.human.outputs();
-        for c in CHANNELS {
-            match c {
-                Channel::Sample(_, value) => out.push(value(s)),
-                Channel::ArmJoints(parts) => {
-                    for &d in &self.human.human_model().limb(Limb::RightArm).dofs {
-                        out.extend(parts.iter().map(|(_, value)| value(o, d)));
-                    }
-                }
-            }
-        }
-        Ok(())
-    }
-
-    /// The 3D scene: frames `aircraft` (in `world_ned`), `seat`, `human_base` (the pilot's base
-    /// frame at the pelvis attachment), every body segment
-    /// of the pilot, `stick_shaft`; capsules for the pilot's segments and the stick, boxes for
-    /// a simple aircraft and the seat (cushion, and the back where the restraint holds the thorax).
-    pub fn scene(&self) -> (Vec<FrameDef>, Vec<Primitive>) {
-        let model = self.human.model();
-        let fd = |n: &str, p: &str| FrameDef { name: n.into(), parent: p.into() };
-        let mut frames = vec![fd("aircraft", "world_ned"), fd("seat", "aircraft"), fd("human_base", "seat"), fd("stick_shaft", "seat")];
-        for b in model.bodies() {
-            let parent = b.parent.map_or("human_base".to_string(), |p| model.bodies()[p.0].name.clone());
-            frames.push(fd(&b.name, &parent));
-        }
-        let mut prims = vec![
-            Primitive {
-                frame: "aircraft".into(),
-                id: "fuselage".into(),
-                shape: Shape::Box { pose: Isometry3::translation(-1.5, 0.0, 0.0), size: Vector3::new(8.0, 1.3, 1.4) },
-                color: [0.8, 0.8, 0.85, 0.3],
-            },
-            Primitive {
-                frame: "aircraft".into(),
-                id: "wing".into(),
-                shape: Shape::Box { pose: Isometry3::translation(0.0, 0.0, 0.7), size: Vector3::new(1.6, 11.0, 0.15) },
-                color: [0.8, 0.8, 0.85, 0.3],
-            },
-            Primitive {
-                frame: "aircraft".into(),
-                id: "tail".into(),
-                shape: Shape::Box { pose: Isometry3::translation(-5.2, 0.0, -0.6), size: Vector3::new(1.0, 3.5, 0.1) },
-                color: [0.8, 0.8, 0.85, 0.3],
-            },
-            Primitive {
-                frame: "stick_shaft".into(),
-                id: "stick".into(),
-                shape: Shape::Capsule { a: Vector3::zeros(), b: Vector3::new(0.0, 0.0, self.cockpit.stick.params.length_m), radius: 0.015 },
-                color: [0.2, 0.2, 0.2, 1.0],
-            },
-            // The seat back where the restraint holds the thorax: a 0.08 m board whose front face
-            // is 0.117 m behind the thorax point (the hip joints are 0.12 m in front of the seat
-            // back, measured horizontally; the trunk reclines 13 deg), across the normal.
-            Primitive {
-                frame: "human_base".into(),
-                id: "seat_back".into(),
-                shape: Shape::Box {
-                    pose: Isometry3::from_parts(
-                        (self.restraint.anchor - self.restraint.normal * 0.157).into(),
-                        nalgebra::UnitQuaternion::rotation_between(&Vector3::x(), &self.restraint.normal).unwrap_or_else(nalgebra::UnitQuaternion::identity),
-                    ),
-                    size: Vector3::new(0.08, 0.45, 0.6),
-                },
-                color: [0.35, 0.3, 0.25, 0.6],
-            },
-            Primitive {
-                frame: "seat".into(),
-                id: "seat_cushion".into(),
-                shape: Shape::Box { pose: Isometry3::translation(0.22, 0.0, -0.04), size: Vector3::new(0.45, 0.45, 0.08) },
-                color: [0.35, 0.3, 0.25, 0.6],
-            },
-        ];
-        prims.extend(skeleton_primitives(model));
-        (frames, prims)
-    }
-
-    /// The poses `parent_from_frame` of [`CoupledSim::scene`]'s frames now (the aircraft, the
-    /// stick and the body at the current state, time [`CoupledSim::time`]).
-    pub fn scene_poses(&self, out: &mut Vec<Isometry3<f64>>) {
-        out.clear();
-        let c = &self.cockpit;
-        out.push(Isometry3::from_parts(Translation3::from(c.state.position_ned), c.state.attitude));
-        out.push(c.layout.body_from_seat());
-        out.push(c.layout.seat_from_pelvis);
-        out.push(c.stick.seat_from_shaft(c.stick_state.aileron_rad, c.stick_state.elevator_rad));
-        for p in &self.human.kinematics().parent_from_body {
-            out.push(p.to_isometry());
-        }
-    }
 }
-
-/// A recorded channel: a named value of the [`Sample`], or the right arm's joints (each of
-/// the seven DOFs, in q order, with every part: `<dof>_<part>`).
-pub enum Channel {
-    /// Name (with its unit suffix) and value.
-    Sample(&'static str, fn(&Sample) -> f64),
-    /// Parts (name suffix, value of DOF `d`) of the right arm's joints.
-    ArmJoints(&'static [JointPart]),
-}
-
-/// One part of a joint's channels: the name suffix and the value of DOF `d`.
-pub type JointPart = (&'static str, fn(&HumanOutputs, usize) -> f64);
-
-/// The recorded channels, in CSV order: the one table behind [`CoupledSim::channel_names`] and
-/// [`CoupledSim::record_values`].
-pub const CHANNELS: &[Channel] = &[
-    Channel::Sample("stick_aileron_rad", |s| s.stick.aileron_rad),
-    Channel::Sample("stick_aileron_ref_rad", |s| s.reference.aileron_rad),
-    Channel::Sample("stick_elevator_rad", |s| s.stick.elevator_rad),
-    Channel::Sample("stick_elevator_ref_rad", |s| s.reference.elevator_rad),
-    Channel::Sample("stick_aileron_rate_rad_s", |s| s.stick.aileron_rate_rad_s),
-    Channel::Sample("stick_elevator_rate_rad_s", |s| s.stick.elevator_rate_rad_s),
-    Channel::Sample("surface_aileron_rad", |s| s.surfaces.0),
-    Channel::Sample("surface_elevator_rad", |s| s.surfaces.1),
-    Channel::Sample("hinge_aileron_Nm", |s| s.hinge.aileron),
-    Channel::Sample("hinge_elevator_Nm", |s| s.hinge.elevator),
-    Channel::Sample("grip_force_x_N", |s| s.grip.force_on_hand.x),
-    Channel::Sample("grip_force_y_N", |s| s.grip.force_on_hand.y),
-    Channel::Sample("grip_force_z_N", |s| s.grip.force_on_hand.z),
-    Channel::Sample("grip_torque_x_Nm", |s| s.grip.torque_on_hand.x),
-    Channel::Sample("grip_torque_y_Nm", |s| s.grip.torque_on_hand.y),
-    Channel::Sample("grip_torque_z_Nm", |s| s.grip.torque_on_hand.z),
-    Channel::Sample("restraint_force_N", |s| s.restraint_n),
-    Channel::ArmJoints(&[
-        ("q_rad", |o, d| o.q[d]),
-        ("q_ref_rad", |o, d| o.q_ref[d]),
-        ("tau_Nm", |o, d| o.tau[d]),
-        ("tau_ff_Nm", |o, d| o.tau_ff[d]),
-        ("tau_pd_Nm", |o, d| o.tau_pd[d]),
-        ("tau_apd_Nm", |o, d| o.tau_apd[d]),
-        ("util_1", |o, d| o.utilisation[d]),
-    ]),
-    Channel::Sample("phi_rad", |s| s.aircraft.euler()[0]),
-    Channel::Sample("theta_rad", |s| s.aircraft.euler()[1]),
-    Channel::Sample("psi_rad", |s| s.aircraft.euler()[2]),
-    Channel::Sample("p_rad_s", |s| s.aircraft.omega_body.x),
-    Channel::Sample("q_rad_s", |s| s.aircraft.omega_body.y),
-    Channel::Sample("r_rad_s", |s| s.aircraft.omega_body.z),
-    Channel::Sample("alpha_rad", |s| s.air.alpha_rad),
-    Channel::Sample("beta_rad", |s| s.air.beta_rad),
-    Channel::Sample("airspeed_mps", |s| s.air.airspeed_mps),
-    Channel::Sample("load_factor_g", |s| s.load_factor),
-    Channel::Sample("altitude_m", |s| s.aircraft.altitude_m()),
-    Channel::Sample("gust_mps", |s| s.gust_mps),
-];
 
 /// How the right arm's IK did over a run: its solution is the reference the arm tracks.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -1,0 +1,141 @@
+//! The aircraft with its centre stick as the human's [`Host`]: the seat at the pelvis, one
+//! handle (the stick grip), the stick's own RK4 step.
+
+use super::CoupledError;
+use crate::cockpit::{CockpitLayout, FrameMotion, GripWrench, Stick, StickInputs, StickState};
+use crate::coupling::{GripLink, Host};
+use crate::frames;
+use crate::scenario::FeedForwardWrench;
+use aircraft::{AirData, Aircraft, AircraftState, Controls, HingeMoments, Trim, Wind};
+use dhm_core::spatial::Force;
+use dhm_core::SeatMotion;
+use nalgebra::Vector3;
+
+/// What the aircraft knows at the start of a step: the seat's motion and what the stick and
+/// the recording need of the same aircraft derivative.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct StepStart {
+    /// The seat's motion at the pelvis, pelvis axes.
+    pub seat: SeatMotion,
+    /// Specific force at the stick pivot, seat axes (m/s²).
+    pub specific_force_at_pivot: Vector3<f64>,
+    /// Load factor at the cg (g).
+    pub load_factor: f64,
+    pub air: AirData,
+    pub controls: Controls,
+    pub hinge: HingeMoments,
+}
+
+/// The aircraft with its centre stick as the human's [`Host`]: one handle (0, the stick grip),
+/// the seat at the pelvis. The human's base frame is the pelvis.
+pub struct AircraftHost {
+    /// The aircraft model.
+    pub aircraft: Aircraft,
+    /// The trim it starts from.
+    pub trim: Trim,
+    /// The wind (the gust).
+    pub wind: Wind,
+    /// The aircraft's state.
+    pub state: AircraftState,
+    /// The cockpit layout.
+    pub layout: CockpitLayout,
+    /// The stick (zero at the trimmed surfaces).
+    pub stick: Stick,
+    /// The stick's state.
+    pub stick_state: StickState,
+    /// What the pilot's arm feeds forward of the grip wrench.
+    pub feedforward_wrench: FeedForwardWrench,
+    pub(super) start: Option<StepStart>,
+    /// This step's grip wrench, cockpit seat axes.
+    pub(super) grip: GripWrench,
+}
+
+impl AircraftHost {
+    /// The controls the stick currently commands (clamped to the surface limits).
+    pub fn controls(&self) -> Controls {
+        self.stick.controls(&self.stick_state, &self.trim.controls).clamped(&self.aircraft.airframe.limits)
+    }
+
+    /// Evaluates the aircraft at the start of a step (the seat's motion for the human, the
+    /// specific force at the stick pivot, the hinge moments, air data).
+    pub(super) fn begin_step(&mut self) -> Result<StepStart, CoupledError> {
+        let controls = self.controls();
+        let d = self.aircraft.derivatives(self.state.time_s, &self.state, &controls, &self.wind)?;
+        let at_pelvis = self.aircraft.seat_motion(&self.state, &d, &self.layout.pelvis_origin_in_body());
+        let pm = self.layout.seat_motion_in_pelvis(&at_pelvis);
+        let seat = SeatMotion { angular_velocity: pm.omega, angular_acceleration: pm.omega_dot, specific_force: pm.specific_force };
+        let pivot_body = (self.layout.body_from_seat() * nalgebra::Point3::from(self.stick.params.pivot_in_seat)).coords;
+        let at_pivot = self.aircraft.seat_motion(&self.state, &d, &pivot_body);
+        let at_cg = self.aircraft.seat_motion(&self.state, &d, &Vector3::zeros());
+        let load_factor = -at_cg.specific_force_body.z / self.aircraft.gravity_mps2;
+        let air = match d.air {
+            Some(a) => a,
+            None => self.aircraft.air_data(self.state.time_s, &self.state, &self.wind)?,
+        };
+        let hinge = self.aircraft.hinge_moments(&self.state, &controls, &self.wind)?;
+        let start = StepStart { seat, specific_force_at_pivot: frames::body_to_human(&at_pivot.specific_force_body), load_factor, air, controls, hinge };
+        self.start = Some(start);
+        Ok(start)
+    }
+
+    /// The stick's RK4 step with this step's grip wrench, hinge moments and pivot acceleration.
+    pub(super) fn advance_stick(&mut self, dt: f64, t: f64, start: &StepStart) -> Result<(), CoupledError> {
+        let u = StickInputs {
+            grip_force_in_seat: self.grip.force_on_stick,
+            grip_torque_in_seat: self.grip.torque_on_stick,
+            hinge: start.hinge,
+            specific_force_in_seat: start.specific_force_at_pivot,
+        };
+        let next = self.stick.step_rk4(dt, &self.stick_state, &u);
+        if !next.to_array().iter().all(|v| v.is_finite()) {
+            return Err(CoupledError::Invalid { key: "stick state".into(), why: format!("non-finite at t = {t} s: {next:?}") });
+        }
+        self.stick_state = next;
+        Ok(())
+    }
+
+    fn check_handle(handle: usize) -> Result<(), CoupledError> {
+        match handle {
+            0 => Ok(()),
+            _ => Err(CoupledError::Invalid { key: "handle".into(), why: format!("the aircraft has one handle (0, the stick grip), got {handle}") }),
+        }
+    }
+}
+
+impl Host for AircraftHost {
+    type Error = CoupledError;
+
+    fn seat_motion(&self) -> Result<SeatMotion, CoupledError> {
+        self.start.map(|s| s.seat).ok_or_else(|| CoupledError::Invalid { key: "seat motion".into(), why: "no step begun".into() })
+    }
+
+    fn handle_motion(&self, handle: usize) -> Result<FrameMotion, CoupledError> {
+        Self::check_handle(handle)?;
+        let pelvis_from_seat = self.layout.pelvis_from_seat();
+        let gs = self.stick.grip_motion_in_seat(&self.stick_state);
+        Ok(FrameMotion {
+            pose: pelvis_from_seat * gs.pose,
+            linear_velocity: pelvis_from_seat.rotation * gs.linear_velocity,
+            angular_velocity: pelvis_from_seat.rotation * gs.angular_velocity,
+        })
+    }
+
+    fn sensed_load(&self, _handle: usize, grip: &GripWrench) -> Option<Vector3<f64>> {
+        match self.feedforward_wrench {
+            FeedForwardWrench::Measured => None,
+            FeedForwardWrench::StickLoad => {
+                let w = grip.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
+                let tau = self.stick.grip_torques(&self.stick_state, &w.force_on_stick, &w.torque_on_stick);
+                Some(self.layout.pelvis_from_seat().rotation * -self.stick.load_force(&self.stick_state, tau))
+            }
+        }
+    }
+
+    fn apply(&mut self, links: &[GripLink], grips: &[GripWrench], _seat_reaction: &Force) -> Result<(), CoupledError> {
+        for (l, w) in links.iter().zip(grips) {
+            Self::check_handle(l.handle)?;
+            self.grip = w.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
+        }
+        Ok(())
+    }
+}
