@@ -12,18 +12,24 @@
 //! seat. Inputs are converted and checked before the step, which then runs with the GIL
 //! released; a rejected input leaves the human as it was.
 
+mod outputs;
+mod tables;
+
+pub use outputs::{HumanOutputs, LimbOutputs};
+use tables::{merge, py_dict, table_arg};
+
 use crate::algo::{body_data, human_model, Model};
-use crate::convert::{array1, array1_like, array2_like, finite, finite_vector, flat_matrix, force_array, motion_array, pose, pose_array};
+use crate::convert::{array1, array1_like, array2_like, finite, finite_vector, motion_array, pose, pose_array};
 use crate::errors::{error, Kind, PyResultExt};
 use dhm_core::control::ControlParams;
 use dhm_core::human::{self as core, ExternalWrench, FrameKey, Integrator, StepInputs};
-use dhm_core::ik::{IkSettings, IkStatus};
-use dhm_core::math::{DVec, Mat7, Vec3};
+use dhm_core::ik::IkSettings;
+use dhm_core::math::Vec3;
 use dhm_core::spatial::{Force, SpatialTransform};
 use dhm_core::FrameId;
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyMapping, PySequence, PyString, PyTuple, PyType};
+use pyo3::types::{PyBool, PyBytes, PyFloat, PyInt, PySequence, PyString, PyTuple, PyType};
 
 /// Standard gravity in seat axes for an upright seat on earth \[m/s²\].
 const GRAVITY: Vec3 = Vec3::new(0.0, 0.0, -9.81);
@@ -89,98 +95,6 @@ fn frame_key(model: &dhm_core::Model, frame: &Bound<'_, PyAny>) -> PyResult<Fram
         Ok(s) => s.to_cow()?.as_ref().frame_id(model).py(),
         Err(_) => Err(error(Kind::Data, "frame: expected a frame name (str) or index (int)")),
     }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Parameter tables: a dict or TOML text, merged over the body file's
-// ---------------------------------------------------------------------------------------------
-
-/// A Python value as a TOML value (str, int, float, bool, dict, list or tuple); `key` names it
-/// in messages.
-fn toml_value(key: &str, v: &Bound<'_, PyAny>) -> PyResult<toml::Value> {
-    if let Ok(b) = v.cast::<PyBool>() {
-        return Ok(toml::Value::Boolean(b.is_true()));
-    }
-    if v.is_instance_of::<PyInt>() {
-        let i: i64 = v.extract().map_err(|_| error(Kind::Data, format!("{key}: integer out of the 64-bit range")))?;
-        return Ok(toml::Value::Integer(i));
-    }
-    if v.is_instance_of::<PyFloat>() {
-        return Ok(toml::Value::Float(v.extract()?));
-    }
-    if let Ok(s) = v.cast::<PyString>() {
-        return Ok(toml::Value::String(s.to_cow()?.into_owned()));
-    }
-    if let Ok(d) = v.cast::<PyMapping>() {
-        return Ok(toml::Value::Table(toml_table(key, d)?));
-    }
-    if let Some(items) = items(v)? {
-        let arr = items.iter().enumerate().map(|(i, x)| toml_value(&format!("{key}[{i}]"), x)).collect::<PyResult<Vec<_>>>()?;
-        return Ok(toml::Value::Array(arr));
-    }
-    let ty = v.get_type().name().map(|n| n.to_string()).unwrap_or_else(|_| "?".into());
-    Err(error(Kind::Data, format!("{key}: unsupported value of type '{ty}' (expected str, int, float, bool, dict or list)")))
-}
-
-/// A Python mapping (a dict) as a TOML table; `prefix` names it in messages.
-fn toml_table(prefix: &str, d: &Bound<'_, PyMapping>) -> PyResult<toml::Table> {
-    let mut t = toml::Table::new();
-    for kv in d.items()?.iter() {
-        let (k, v): (Bound<'_, PyAny>, Bound<'_, PyAny>) = kv.extract()?;
-        let k: String = k.extract().map_err(|_| error(Kind::Data, format!("{prefix}: keys must be str, got {k}")))?;
-        let key = format!("{prefix}.{k}");
-        t.insert(k, toml_value(&key, &v)?);
-    }
-    Ok(t)
-}
-
-/// `control=` / `ik=`: a dict, or TOML text with the table's keys (or a text with a single
-/// `[name]` table).
-fn table_arg(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<toml::Table> {
-    if let Ok(d) = obj.cast::<PyMapping>() {
-        return toml_table(name, d);
-    }
-    let Ok(s) = obj.cast::<PyString>() else {
-        return Err(error(Kind::Data, format!("{name}: expected a dict or a TOML text of the [{name}] table")));
-    };
-    let t: toml::Table = toml::from_str(&s.to_cow()?).map_err(|e| error(Kind::Data, format!("{name}: {e}")))?;
-    match (t.len(), t.get(name)) {
-        (1, Some(toml::Value::Table(inner))) => Ok(inner.clone()),
-        _ => Ok(t),
-    }
-}
-
-/// `over` merged key by key into `base` (nested tables merged too).
-fn merge(base: &mut toml::Table, over: &toml::Table) {
-    for (k, v) in over {
-        match (base.get_mut(k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-            _ => {
-                base.insert(k.clone(), v.clone());
-            }
-        }
-    }
-}
-
-/// A TOML value as a Python object (the inverse of [`toml_value`]; a datetime as its text).
-fn py_value<'py>(py: Python<'py>, v: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match v {
-        toml::Value::String(s) => PyString::new(py, s).into_any(),
-        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
-        toml::Value::Float(x) => PyFloat::new(py, *x).into_any(),
-        toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
-        toml::Value::Datetime(d) => PyString::new(py, &d.to_string()).into_any(),
-        toml::Value::Array(a) => PyList::new(py, a.iter().map(|x| py_value(py, x)).collect::<PyResult<Vec<_>>>()?)?.into_any(),
-        toml::Value::Table(t) => py_dict(py, t)?.into_any(),
-    })
-}
-
-fn py_dict<'py>(py: Python<'py>, t: &toml::Table) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (k, v) in t {
-        d.set_item(k, py_value(py, v)?)?;
-    }
-    Ok(d)
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -339,175 +253,6 @@ impl HumanState {
     }
     fn __repr__(&self) -> String {
         format!("HumanState(t={}, steps={}, len(x)={}, len(q_ik)={})", self.inner.t, self.inner.steps, self.inner.x.len(), self.inner.q_ik.len())
-    }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Outputs
-// ---------------------------------------------------------------------------------------------
-
-/// A 7×7 matrix as an array.
-fn mat7_array<'py>(py: Python<'py>, m: &Mat7) -> Bound<'py, PyArray2<f64>> {
-    flat_matrix(py, (0..49).map(|k| m[(k / 7, k % 7)]).collect(), 7, 7)
-}
-
-/// One limb's outputs of a step.
-#[pyclass(module = "dhm._dhm", frozen)]
-pub struct LimbOutputs {
-    inner: core::LimbOutputs,
-}
-
-#[pymethods]
-impl LimbOutputs {
-    /// `seat_from_tip`: the end-effector (tip frame) pose in the seat frame, 4×4.
-    #[getter]
-    fn tip_pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        pose_array(py, &self.inner.tip_pose)
-    }
-    /// The adaptive stiffness K_a [N·m/rad], 7×7.
-    #[getter]
-    fn k_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat7_array(py, &self.inner.k_a)
-    }
-    /// The adaptive damping D_a [N·m·s/rad], 7×7.
-    #[getter]
-    fn d_a<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        mat7_array(py, &self.inner.d_a)
-    }
-    /// The forgetting rate γ of the adaptive part (paper eq. 11).
-    #[getter]
-    fn gamma(&self) -> f64 {
-        self.inner.gamma
-    }
-    /// The filtered wrench at the tip `[moment; force]`, limb base axes [N·m, N], shape (6,).
-    #[getter]
-    fn tip_wrench_filtered<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        force_array(py, &self.inner.tip_wrench_filtered)
-    }
-    /// The IK's outcome this step: `'converged'`, `'iteration_limit'` or `'out_of_reach'`;
-    /// `None` if the IK did not run for this limb (no target, off the IK schedule, or held).
-    #[getter]
-    fn ik_status(&self) -> Option<&'static str> {
-        self.inner.ik.map(|r| match r.status {
-            IkStatus::Converged => "converged",
-            IkStatus::IterationLimit => "iteration_limit",
-            IkStatus::OutOfReach => "out_of_reach",
-        })
-    }
-    /// The IK's remaining position error ‖r_target − r‖ \[m\] (`None` if it did not run).
-    #[getter]
-    fn ik_position_error(&self) -> Option<f64> {
-        self.inner.ik.map(|r| r.position_error)
-    }
-    /// The IK's remaining orientation error (rotation angle) \[rad\] (`None` if it did not run).
-    #[getter]
-    fn ik_orientation_error(&self) -> Option<f64> {
-        self.inner.ik.map(|r| r.orientation_error)
-    }
-    /// The IK's iterations this step (`None` if it did not run).
-    #[getter]
-    fn ik_iterations(&self) -> Option<usize> {
-        self.inner.ik.map(|r| r.iterations)
-    }
-    /// True if the IK's QP solver failed this step and the limb kept its last solution.
-    #[getter]
-    fn ik_held(&self) -> bool {
-        self.inner.ik_held
-    }
-    fn __repr__(&self) -> String {
-        let t = self.inner.tip_pose.translation;
-        format!("LimbOutputs(tip=({:.4}, {:.4}, {:.4}), ik_status={:?})", t.x, t.y, t.z, self.ik_status())
-    }
-}
-
-/// What a `Human` reports for one step: evaluated at the start of the step, except
-/// `seat_reaction`, the mean over the step. Arrays have length nv unless stated.
-#[pyclass(module = "dhm._dhm", frozen)]
-pub struct HumanOutputs {
-    inner: core::HumanOutputs,
-}
-
-fn dvec<'py>(py: Python<'py>, v: &DVec) -> Bound<'py, PyArray1<f64>> {
-    array1(py, v.as_slice())
-}
-
-#[pymethods]
-impl HumanOutputs {
-    /// Time at the start of the step \[s\].
-    #[getter]
-    fn t(&self) -> f64 {
-        self.inner.t
-    }
-    /// Joint angles \[rad\].
-    #[getter]
-    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.q)
-    }
-    /// Joint rates [rad/s].
-    #[getter]
-    fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.v)
-    }
-    /// Reference angles q_ref \[rad\] (the IK for the limbs, the rest posture for torso and neck).
-    #[getter]
-    fn q_ref<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.q_ref)
-    }
-    /// q − q_ref \[rad\].
-    #[getter]
-    fn deflection<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.deflection)
-    }
-    /// Applied joint torque τ (after the limits) [N·m].
-    #[getter]
-    fn tau<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.tau)
-    }
-    /// Inverse-dynamics feed-forward τ_I (gravity for torso and neck) [N·m].
-    #[getter]
-    fn tau_ff<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.tau_ff)
-    }
-    /// PD part τ_PD [N·m].
-    #[getter]
-    fn tau_pd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.tau_pd)
-    }
-    /// Adaptive PD part τ_aPD [N·m] (zero for torso and neck).
-    #[getter]
-    fn tau_apd<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.tau_apd)
-    }
-    /// Utilisation τ/τ_limit ∈ [−1, 1] per joint.
-    #[getter]
-    fn utilisation<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.utilisation)
-    }
-    /// Passive joint-limit torque [N·m] (non-zero only beyond the range of motion).
-    #[getter]
-    fn tau_passive<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.tau_passive)
-    }
-    /// Joint accelerations [rad/s²].
-    #[getter]
-    fn ddq<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        dvec(py, &self.inner.ddq)
-    }
-    /// The wrench `[moment; force]` the body exerts on its seat, seat axes, about the seat origin
-    /// [N·m, N], averaged over the step with the integrator's weights (dt times it is the
-    /// momentum the seat gives up); at rest in gravity −9.81 m/s² along z it is
-    /// `[r_com × (0, 0, −m g); (0, 0, −m g)]`. Shape (6,).
-    #[getter]
-    fn seat_reaction<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        force_array(py, &self.inner.seat_reaction)
-    }
-    /// The four limbs: right arm, left arm, right leg, left leg.
-    #[getter]
-    fn limbs(&self) -> Vec<LimbOutputs> {
-        self.inner.limbs.iter().map(|l| LimbOutputs { inner: l.clone() }).collect()
-    }
-    fn __repr__(&self) -> String {
-        format!("HumanOutputs(t={}, nv={})", self.inner.t, self.inner.q.len())
     }
 }
 
