@@ -1,41 +1,47 @@
 //! `pilot_gust/step`: one coupled step of the pilot-in-the-loop gust study (issue 6) — gust,
 //! roll PID, stick reference, human (IK every step, motor control, ABA on 34 DOF), grip, stick,
-//! aircraft — at dt = 1 ms, during the gust. The real-time factor of one whole condition is
+//! aircraft — at dt = 1 ms, during the gust, with RK4 (`step`, the scenario's default) and with
+//! the split integrator (`step_split`). The real-time factor of one whole condition is
 //! printed by `cargo run --release --example pilot_gust`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use dhm::core::Integrator;
 use dhm::coupled::CoupledSim;
 use dhm::scenario::Scenario;
 use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
-    let s = Scenario::builtin();
-    let cond = &s.conditions[0];
     let mut g = c.benchmark_group("pilot_gust");
-    // A system in the middle of the gust (t = 0.7 s), restarted when it reaches 3 s so every
-    // measured step is from the interesting part of the run.
-    let fresh = || {
-        let mut sim = CoupledSim::new(&s, cond).expect("sim");
-        for _ in 0..700 {
-            sim.step().expect("step");
-        }
-        sim
-    };
-    let mut sim = fresh();
-    g.bench_function("step", |b| {
-        b.iter_custom(|iters| {
-            let mut total = std::time::Duration::ZERO;
-            for _ in 0..iters {
-                if sim.time() > 3.0 {
-                    sim = fresh(); // not timed
-                }
-                let t0 = std::time::Instant::now();
-                black_box(sim.step().expect("step").stick.aileron_rad);
-                total += t0.elapsed();
+    // `step`: the scenario's integrator (RK4); `step_split`: Integrator::Split.
+    for (name, integrator) in [("step", Integrator::Rk4), ("step_split", Integrator::Split)] {
+        let mut s = Scenario::builtin();
+        s.integrator = integrator;
+        let cond = &s.conditions[0];
+        // A system in the middle of the gust (t = 0.7 s), restarted when it reaches 3 s so every
+        // measured step is from the interesting part of the run.
+        let fresh = || {
+            let mut sim = CoupledSim::new(&s, cond).expect("sim");
+            for _ in 0..700 {
+                sim.step().expect("step");
             }
-            total
-        })
-    });
+            sim
+        };
+        let mut sim = fresh();
+        g.bench_function(name, |b| {
+            b.iter_custom(|iters| {
+                let mut total = std::time::Duration::ZERO;
+                for _ in 0..iters {
+                    if sim.time() > 3.0 {
+                        sim = fresh(); // not timed
+                    }
+                    let t0 = std::time::Instant::now();
+                    black_box(sim.step().expect("step").stick.aileron_rad);
+                    total += t0.elapsed();
+                }
+                total
+            })
+        });
+    }
     g.finish();
 }
 

@@ -12,6 +12,8 @@
 
 pub use dhm_core as core;
 
+#[cfg(feature = "study")]
+pub mod accuracy;
 pub mod cockpit;
 pub mod coupled;
 pub mod coupling;

@@ -33,6 +33,9 @@ use nalgebra::{Isometry3, Vector3};
 use std::io::Write;
 use std::path::Path;
 
+/// The seven DOFs of the right arm, in the human's order (the joints of the paper's Fig. 8).
+pub const ARM_DOFS: [&str; 7] = ["shoulder_flex", "shoulder_abd", "shoulder_rot", "elbow_flex", "forearm_pro", "wrist_flex", "wrist_dev"];
+
 /// Unit suffixes a channel name may end with.
 pub const UNIT_SUFFIXES: &[&str] =
     &["_rad", "_rad_s", "_rad_s2", "_deg", "_deg_s", "_m", "_mps", "_mps2", "_N", "_Nm", "_Nms_rad", "_Nm_rad", "_s", "_1", "_pct", "_kg", "_g", "_Pa"];

@@ -4,7 +4,7 @@
 //! with DejaVu Sans embedded from the `dejavu` crate (registered once as `sans-serif`), so no
 //! system fonts, fontconfig or freetype are needed.
 
-use super::{RecordError, Recorder};
+use super::{RecordError, Recorder, ARM_DOFS};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -166,9 +166,6 @@ pub fn plot_panels(path: impl AsRef<Path>, fig: &FigureSpec, conditions: &[(&str
     root.present().map_err(|e| perr(e.to_string()))?;
     Ok(())
 }
-
-/// The seven DOFs of the right arm, in the human's order.
-pub const ARM_DOFS: [&str; 7] = ["shoulder_flex", "shoulder_abd", "shoulder_rot", "elbow_flex", "forearm_pro", "wrist_flex", "wrist_dev"];
 
 const DEG: f64 = 180.0 / std::f64::consts::PI;
 

@@ -11,9 +11,12 @@ use dhm_core::{Human, Integrator, SeatMotion, StepInputs};
 fn bench(c: &mut Criterion) {
     let g = Vec3::new(0.0, 0.0, -9.81);
     let mut group = c.benchmark_group("human");
-    for (name, ik_every, integrator) in
-        [("step_ik_every_step", 1, Integrator::Rk4), ("step_ik_every_10", 10, Integrator::Rk4), ("step_ik_every_step_euler", 1, Integrator::SemiImplicitEuler)]
-    {
+    for (name, ik_every, integrator) in [
+        ("step_ik_every_step", 1, Integrator::Rk4),
+        ("step_ik_every_10", 10, Integrator::Rk4),
+        ("step_ik_every_step_euler", 1, Integrator::SemiImplicitEuler),
+        ("step_ik_every_step_split", 1, Integrator::Split),
+    ] {
         let mut h = Human::builtin().expect("the built-in human builds");
         h.set_ik_every(ik_every);
         h.set_integrator(integrator);

@@ -110,6 +110,8 @@ impl Human {
             fext_full: vec![Force::zero(); nb],
             q_s: DVec::zeros(nv),
             q_ik0: DVec::zeros(nv),
+            pt1_ranges: layout.limbs.iter().map(|b| b.filtered()).chain(std::iter::once(layout.seat..layout.seat + StateLayout::SEAT_LEN)).collect(),
+            reference_filters: layout.limbs.iter().map(|b| (b.r(), b.rd())).collect(),
             v_s: DVec::zeros(nv),
             hm,
         };

@@ -3,6 +3,7 @@
 use crate::math::{DVec, Real};
 use crate::spatial::Force;
 use serde::{Deserialize, Serialize};
+use std::ops::Range;
 
 /// Time integrator of [`super::Human::step`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -13,6 +14,53 @@ pub enum Integrator {
     Rk4,
     /// Semi-implicit (symplectic) Euler: v += dt·q̈, then q += dt·v; other states explicit Euler.
     SemiImplicitEuler,
+    /// One evaluation of ẋ per step, each part by the method its dynamics call for: the
+    /// skeleton by semi-implicit Euler (as [`Self::SemiImplicitEuler`]); the linear filters
+    /// (every PT1 filter and the critically damped reference filters) *exactly* for their inputs
+    /// held over the step (an exponential integrator: no error from the filters' own time
+    /// constants, however short); K_a and D_a, which change slowly, by explicit Euler.
+    Split,
+}
+
+/// The linear filters of the state, which [`Integrator::Split`] integrates exactly.
+pub(super) struct LinearFilters<'a> {
+    /// Entries that are PT1 filters `ẏ = (u − y) / T` with this `T` \[s\].
+    pub pt1: &'a [Range<usize>],
+    /// T of the PT1 filters \[s\] (≤ 0: no filter, the state holds).
+    pub t: Real,
+    /// Offsets of the reference filters' r and ṙ (seven entries each):
+    /// `r̈ = ω² (c − r) − 2 ω ṙ`.
+    pub reference: &'a [(usize, usize)],
+    /// ω of the reference filters \[rad/s\].
+    pub omega: Real,
+}
+
+impl LinearFilters<'_> {
+    /// Overwrites the filters' entries of `x` with the exact solution over `dt` from `x0`, for
+    /// the inputs the rates `k` at `x0` imply (held over the step).
+    fn exact(&self, dt: Real, x0: &DVec, k: &DVec, x: &mut DVec) {
+        if self.t > 0.0 {
+            // y(dt) = u + (y0 − u) e^{−dt/T} with u = y0 + T ẏ0.
+            let gain = self.t * (-(-dt / self.t).exp_m1());
+            for i in self.pt1.iter().cloned().flatten() {
+                x[i] = x0[i] + gain * k[i];
+            }
+        }
+        let w = self.omega;
+        if w > 0.0 {
+            let decay = (-w * dt).exp();
+            for &(r, rd) in self.reference {
+                for j in 0..7 {
+                    // e = r − c with c = r + (r̈ + 2ω ṙ)/ω²: e(t) = (e0 + (ė0 + ω e0) t) e^{−ωt}.
+                    let (r0, rd0) = (x0[r + j], x0[rd + j]);
+                    let e0 = -(k[rd + j] + 2.0 * w * rd0) / (w * w);
+                    let a = rd0 + w * e0;
+                    x[r + j] = r0 - e0 + (e0 + a * dt) * decay;
+                    x[rd + j] = (rd0 - w * a * dt) * decay;
+                }
+            }
+        }
+    }
 }
 
 /// The stages of one step, allocated once.
@@ -40,6 +88,7 @@ impl Integrator {
         self,
         dt: Real,
         nv: usize,
+        filters: &LinearFilters<'_>,
         x: &mut DVec,
         stages: &mut Stages,
         mut f: impl FnMut(&DVec, &mut DVec, bool) -> Result<Force, E>,
@@ -65,7 +114,7 @@ impl Integrator {
                 x.axpy(dt / 6.0, k4, 1.0);
                 Ok((w1 + w4) * (1.0 / 6.0) + (w2 + w3) * (1.0 / 3.0))
             }
-            Integrator::SemiImplicitEuler => {
+            Integrator::SemiImplicitEuler | Integrator::Split => {
                 // v first, then q with the new v; the rest explicit Euler.
                 for i in nv..x.len() {
                     x[i] += dt * k1[i];
@@ -73,8 +122,72 @@ impl Integrator {
                 for i in 0..nv {
                     x[i] += dt * x[nv + i];
                 }
+                if self == Integrator::Split {
+                    filters.exact(dt, x0, k1, x);
+                }
                 Ok(w1)
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn split_integrates_the_linear_filters_exactly_for_held_inputs() {
+        let (dt, n) = (1e-3, 250);
+        // Two PT1 filters (T = 0.1 s) from 0 toward u = [1, −2].
+        let pt1 = [0..1, 1..2];
+        let f = LinearFilters { pt1: &pt1, t: 0.1, reference: &[], omega: 40.0 };
+        let mut x = DVec::zeros(2);
+        let (mut x0, mut k) = (x.clone(), DVec::zeros(2));
+        for _ in 0..n {
+            x0.copy_from(&x);
+            k[0] = (1.0 - x0[0]) / 0.1;
+            k[1] = (-2.0 - x0[1]) / 0.1;
+            x.axpy(dt, &k, 1.0);
+            f.exact(dt, &x0, &k, &mut x);
+        }
+        let t = dt * n as f64;
+        for (i, u) in [1.0, -2.0].into_iter().enumerate() {
+            let exact = u * (1.0 - (-t / 0.1f64).exp());
+            assert!((x[i] - exact).abs() < 1e-13, "PT1 {i}: {} vs {exact}", x[i]);
+        }
+        // Explicit Euler of the same filter is off by O(dt/T): the check above can fail.
+        let mut y = 0.0;
+        for _ in 0..n {
+            y += dt * (1.0 - y) / 0.1;
+        }
+        assert!((y - (1.0 - (-t / 0.1f64).exp())).abs() > 1e-4);
+    }
+
+    #[test]
+    fn split_integrates_the_reference_filter_exactly_for_a_held_target() {
+        // Seven lanes at r = 0..7, ṙ = 7..14, each from its own start toward c = 0.5.
+        let (w, c, dt, n) = (40.0, 0.5, 1e-3, 100);
+        let refs = [(0usize, 7usize)];
+        let f = LinearFilters { pt1: &[], t: 0.1, reference: &refs, omega: w };
+        let mut x = DVec::from_fn(14, |i, _| if i < 7 { 0.1 * i as f64 } else { 2.0 - 0.5 * (i - 7) as f64 });
+        let start = x.clone();
+        let (mut x0, mut k) = (x.clone(), DVec::zeros(14));
+        for _ in 0..n {
+            x0.copy_from(&x);
+            for j in 0..7 {
+                k[j] = x0[7 + j];
+                k[7 + j] = w * w * (c - x0[j]) - 2.0 * w * x0[7 + j];
+            }
+            x.axpy(dt, &k, 1.0);
+            f.exact(dt, &x0, &k, &mut x);
+        }
+        let t = dt * n as f64;
+        for j in 0..7 {
+            // e(t) = (e0 + (ė0 + ω e0) t) e^{−ωt}, ė(t) = (ė0 − ω (ė0 + ω e0) t) e^{−ωt}.
+            let (e0, ed0) = (start[j] - c, start[7 + j]);
+            let e = (e0 + (ed0 + w * e0) * t) * (-w * t).exp();
+            let ed = (ed0 - w * (ed0 + w * e0) * t) * (-w * t).exp();
+            assert!((x[j] - c - e).abs() < 1e-12 && (x[7 + j] - ed).abs() < 1e-10, "lane {j}: {} {} vs {} {}", x[j] - c, x[7 + j], e, ed);
         }
     }
 }

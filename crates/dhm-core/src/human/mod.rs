@@ -173,6 +173,9 @@ pub struct Human {
     v_s: DVec,
     /// The IK solutions at the start of the step, restored if the step fails.
     q_ik0: DVec,
+    /// The PT1 filters' entries of x and the reference filters' (r, ṙ) offsets (layout).
+    pt1_ranges: Vec<std::ops::Range<usize>>,
+    reference_filters: Vec<(usize, usize)>,
 }
 
 impl Human {
@@ -359,7 +362,10 @@ impl Human {
         let mut x = std::mem::take(&mut self.state.x);
         let mut stages = std::mem::replace(&mut self.stages, Stages::new(0));
         let nv = self.layout.nv;
-        let result = self.integrator.advance(dt, nv, &mut x, &mut stages, |x, xd, first| self.derivative(x, xd, &stage, first));
+        let (pt1, reference) = (std::mem::take(&mut self.pt1_ranges), std::mem::take(&mut self.reference_filters));
+        let filters = integrate::LinearFilters { pt1: &pt1, t: self.params.reaction_time_s, reference: &reference, omega: self.params.reference_filter_rad_s };
+        let result = self.integrator.advance(dt, nv, &filters, &mut x, &mut stages, |x, xd, first| self.derivative(x, xd, &stage, first));
+        (self.pt1_ranges, self.reference_filters) = (pt1, reference);
         let x0 = &stages.x0;
         let outcome = match result {
             Ok(reaction) => {

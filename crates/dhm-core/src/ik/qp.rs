@@ -179,7 +179,9 @@ impl BoxQp for ClarabelQp {
 
 /// Dense primal active-set method (Nocedal & Wright, Algorithm 16.3) on the 14 bounds and
 /// the extra rows, started at the feasible point x = 0 (requires `lo ≤ 0 ≤ hi`, `b ≥ 0`).
-/// Each working-set step solves the padded 16×16 KKT system by LU on the stack.
+/// Each working-set step solves the free variables' part of the KKT system by Cholesky (H is
+/// positive definite) and a Schur complement for the working rows; the padded 14×14 KKT system
+/// by LU on the stack is the fallback where that fails.
 #[derive(Clone, Debug, Default)]
 pub struct ActiveSetQp {
     iterations: u32,
@@ -208,6 +210,137 @@ impl ActiveSetQp {
     }
 }
 
+impl ActiveSetQp {
+    /// The step p and the working constraints' multipliers μ by Cholesky (`None` if H is not
+    /// positive definite on the free variables or the working rows are dependent there): the
+    /// variables at a working bound stay; the free ones solve the equality-constrained problem
+    /// with the working rows through the Schur complement `A H_FF⁻¹ Aᵀ` (at most
+    /// [`MAX_ROWS`]²); then μ of the bound on variable j is `−(H p + g + Aᵀμ_rows)_j / a_j`
+    /// (a_j = ±1).
+    fn reduced_step(h: &Mat7, g: &Vec7, work: &[usize], rows: &[LinearRow; MAX_ROWS]) -> Option<(Vec7, [Real; N])> {
+        let mut hr = *h;
+        let mut rhs = -g;
+        let mut fixed = [false; N];
+        for &c in work.iter().filter(|&&c| c < 2 * N) {
+            let j = c % N;
+            fixed[j] = true;
+            hr.row_mut(j).fill(0.0);
+            hr.column_mut(j).fill(0.0);
+            hr[(j, j)] = 1.0;
+            rhs[j] = 0.0;
+        }
+        let chol = hr.cholesky()?;
+        let free = |a: &Vec7| Vec7::from_fn(|j, _| if fixed[j] { 0.0 } else { a[j] });
+        // The working rows (their slots in `work`) and their free parts.
+        let mut slots = [0usize; MAX_ROWS];
+        let mut a_free = [Vec7::zeros(); MAX_ROWS];
+        let mut y = [Vec7::zeros(); MAX_ROWS]; // H_FF⁻¹ a_free
+        let mut nr = 0;
+        for (s, &c) in work.iter().enumerate().filter(|(_, &c)| c >= 2 * N) {
+            slots[nr] = s;
+            a_free[nr] = free(&rows[c - 2 * N].a);
+            y[nr] = chol.solve(&a_free[nr]);
+            nr += 1;
+        }
+        let p0 = chol.solve(&rhs);
+        let mut mu_rows = [0.0; MAX_ROWS];
+        if nr > 0 {
+            // (A H⁻¹ Aᵀ) μ = A p0, then p = p0 − H⁻¹ Aᵀ μ.
+            let mut s_mat = nalgebra::SMatrix::<Real, MAX_ROWS, MAX_ROWS>::identity();
+            let mut b = nalgebra::SVector::<Real, MAX_ROWS>::zeros();
+            for k in 0..nr {
+                for l in 0..nr {
+                    s_mat[(k, l)] = a_free[k].dot(&y[l]);
+                }
+                b[k] = a_free[k].dot(&p0);
+            }
+            let m = s_mat.cholesky()?.solve(&b);
+            mu_rows[..nr].copy_from_slice(&m.as_slice()[..nr]);
+        }
+        let mut p = p0;
+        let mut r = Vec7::zeros();
+        for k in 0..nr {
+            p -= y[k] * mu_rows[k];
+            r += rows[work[slots[k]] - 2 * N].a * mu_rows[k];
+        }
+        let r = h * p + g + r;
+        let mut mu = [0.0; N];
+        for (s, &c) in work.iter().enumerate() {
+            mu[s] = if c < N {
+                -r[c]
+            } else if c < 2 * N {
+                r[c - N]
+            } else {
+                mu_rows[slots[..nr].iter().position(|&x| x == s).unwrap_or(0)]
+            };
+        }
+        Some((p, mu))
+    }
+
+    /// The step and multipliers from the KKT system [H Aᵀ; A 0] [p; μ] = [−g; 0] of the
+    /// working set, padded with identity for unused slots, by LU.
+    fn kkt_step(h: &Mat7, g: &Vec7, work: &[usize], lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> Option<(Vec7, [Real; N])> {
+        let mut kkt = SMatrix::<Real, NK, NK>::zeros();
+        let mut rhs = SVector::<Real, NK>::zeros();
+        kkt.fixed_view_mut::<N, N>(0, 0).copy_from(h);
+        rhs.fixed_rows_mut::<N>(0).copy_from(&(-g));
+        for s in 0..N {
+            if let Some(&c) = work.get(s) {
+                let (a, _) = Self::constraint(c, lo, hi, rows);
+                for j in 0..N {
+                    kkt[(N + s, j)] = a[j];
+                    kkt[(j, N + s)] = a[j];
+                }
+            } else {
+                kkt[(N + s, N + s)] = 1.0;
+            }
+        }
+        let sol = kkt.lu().solve(&rhs)?;
+        Some((sol.fixed_rows::<N>(0).into_owned(), std::array::from_fn(|s| sol[N + s])))
+    }
+
+    /// Steps from `x` along `p` up to the first blocking constraint, which joins the working
+    /// set. Returns whether the full step was taken (no constraint blocked).
+    #[allow(clippy::too_many_arguments)]
+    fn step_to_blocking(
+        x: &mut Vec7,
+        p: &Vec7,
+        lo: &Vec7,
+        hi: &Vec7,
+        rows: &[LinearRow; MAX_ROWS],
+        active: &mut [bool; NC],
+        work: &mut [usize; N],
+        nw: &mut usize,
+    ) -> Result<bool, QpError> {
+        let mut alpha = 1.0;
+        let mut blocking = None;
+        for (c, &is_active) in active.iter().enumerate() {
+            if is_active {
+                continue;
+            }
+            let (a, b) = Self::constraint(c, lo, hi, rows);
+            let ap = a.dot(p);
+            if ap > 1e-14 {
+                let t = ((b - a.dot(x)) / ap).max(0.0);
+                if t < alpha {
+                    alpha = t;
+                    blocking = Some(c);
+                }
+            }
+        }
+        *x += p * alpha;
+        if let Some(c) = blocking {
+            if *nw == N {
+                return Err(QpError::Failed { solver: "active_set", status: "working set overflow".into() });
+            }
+            active[c] = true;
+            work[*nw] = c;
+            *nw += 1;
+        }
+        Ok(blocking.is_none())
+    }
+}
+
 impl BoxQp for ActiveSetQp {
     fn solve(&mut self, h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7, rows: &[LinearRow; MAX_ROWS]) -> Result<Vec7, QpError> {
         let fail = |s: &str| QpError::Failed { solver: "active_set", status: s.to_string() };
@@ -231,25 +364,11 @@ impl BoxQp for ActiveSetQp {
         }
         let mut at_min = false;
         for it in 0..200u32 {
-            // KKT: [H Aᵀ; A 0] [p; μ] = [−g; 0], padded with identity for unused slots.
             let g = h * x + f;
-            let mut kkt = SMatrix::<Real, NK, NK>::zeros();
-            let mut rhs = SVector::<Real, NK>::zeros();
-            kkt.fixed_view_mut::<N, N>(0, 0).copy_from(&h);
-            rhs.fixed_rows_mut::<N>(0).copy_from(&(-g));
-            for s in 0..N {
-                if s < nw {
-                    let (a, _) = Self::constraint(work[s], lo, hi, rows);
-                    for j in 0..N {
-                        kkt[(N + s, j)] = a[j];
-                        kkt[(j, N + s)] = a[j];
-                    }
-                } else {
-                    kkt[(N + s, N + s)] = 1.0;
-                }
-            }
-            let sol = kkt.lu().solve(&rhs).ok_or_else(|| fail("singular KKT system"))?;
-            let p: Vec7 = sol.fixed_rows::<N>(0).into_owned();
+            let (p, mu) = match Self::reduced_step(&h, &g, &work[..nw], rows) {
+                Some(pm) => pm,
+                None => Self::kkt_step(&h, &g, &work[..nw], lo, hi, rows).ok_or_else(|| fail("singular KKT system"))?,
+            };
             let scale = 1.0 + x.amax();
             // At the working set's minimiser: after a full step that no constraint blocked (the
             // KKT step from there is round-off, not zero, when H is ill-conditioned), or a zero step.
@@ -258,10 +377,9 @@ impl BoxQp for ActiveSetQp {
                 // Multipliers of the working constraints (Hx + f + Aᵀμ = 0, μ ≥ 0 at optimum).
                 let mut worst = None;
                 let mut worst_mu = -1e-12;
-                for s in 0..nw {
-                    let mu = sol[N + s];
-                    if mu < worst_mu {
-                        worst_mu = mu;
+                for (s, &m) in mu.iter().take(nw).enumerate() {
+                    if m < worst_mu {
+                        worst_mu = m;
                         worst = Some(s);
                     }
                 }
@@ -277,32 +395,7 @@ impl BoxQp for ActiveSetQp {
                     }
                 }
             } else {
-                let mut alpha = 1.0;
-                let mut blocking = None;
-                for (c, &is_active) in active.iter().enumerate() {
-                    if is_active {
-                        continue;
-                    }
-                    let (a, b) = Self::constraint(c, lo, hi, rows);
-                    let ap = a.dot(&p);
-                    if ap > 1e-14 {
-                        let t = ((b - a.dot(&x)) / ap).max(0.0);
-                        if t < alpha {
-                            alpha = t;
-                            blocking = Some(c);
-                        }
-                    }
-                }
-                x += p * alpha;
-                at_min = blocking.is_none();
-                if let Some(c) = blocking {
-                    if nw == N {
-                        return Err(fail("working set overflow"));
-                    }
-                    active[c] = true;
-                    work[nw] = c;
-                    nw += 1;
-                }
+                at_min = Self::step_to_blocking(&mut x, &p, lo, hi, rows, &mut active, &mut work, &mut nw)?;
             }
         }
         Err(fail("iteration limit"))

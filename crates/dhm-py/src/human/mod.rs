@@ -276,6 +276,7 @@ fn integrator_name(i: Integrator) -> &'static str {
     match i {
         Integrator::Rk4 => "rk4",
         Integrator::SemiImplicitEuler => "semi_implicit_euler",
+        Integrator::Split => "split",
     }
 }
 
@@ -400,13 +401,16 @@ impl Human {
         self.inner.reset(&seat);
     }
 
-    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default) or
-    /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler).
+    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default),
+    /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
+    /// `'split'` (one evaluation per step: the skeleton semi-implicit, the linear filters exact
+    /// for inputs held over the step, K_a and D_a explicit Euler).
     fn set_integrator(&mut self, integrator: &str) -> PyResult<()> {
         self.integrator = match integrator {
             "rk4" => Integrator::Rk4,
             "semi_implicit_euler" => Integrator::SemiImplicitEuler,
-            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4' or 'semi_implicit_euler', got '{integrator}'"))),
+            "split" => Integrator::Split,
+            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4', 'semi_implicit_euler' or 'split', got '{integrator}'"))),
         };
         self.inner.set_integrator(self.integrator);
         Ok(())

@@ -1,0 +1,67 @@
+//! The default run against a reference run (issue 13): RK4 at a quarter of the step, the IK at
+//! the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's peaks within 1 %,
+//! the same most loaded joint, the summary's series within 2 % of their peaks; over 5 s (the
+//! gust and the recovery) for the reduced-strength condition, the most sensitive one.
+#![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
+
+use dhm::accuracy::Agreement;
+use dhm::core::Integrator;
+use dhm::scenario::Scenario;
+use dhm::study::run_condition;
+
+fn agreement(run: &Scenario, condition: &str) -> Agreement {
+    let mut reference = run.clone();
+    reference.step_s = run.step_s / 4.0;
+    reference.integrator = Integrator::Rk4;
+    reference.ik_every_n_steps = 4 * run.ik_every_n_steps;
+    let cond = run.conditions.iter().find(|c| c.name == condition).unwrap();
+    std::thread::scope(|sc| {
+        let r = sc.spawn(|| run_condition(&reference, cond, 0, &mut |_, _| {}).unwrap());
+        let s = run_condition(run, cond, 0, &mut |_, _| {}).unwrap();
+        Agreement::between(&r.join().unwrap(), &s).unwrap()
+    })
+}
+
+fn report(a: &Agreement) -> String {
+    let mut s = String::new();
+    for p in &a.peaks {
+        s += &format!("{}: {} vs {} ({:.3} %)\n", p.name, p.run, p.reference, 100.0 * p.relative_error());
+    }
+    for x in &a.series {
+        s += &format!("{}: {:.3} % of {} at {} s\n", x.name, 100.0 * x.relative_error(), x.reference_peak, x.at_s);
+    }
+    s + &format!("joint {:?}", a.utilisation_joint)
+}
+
+#[test]
+fn the_default_run_agrees_with_the_reference_run() {
+    let mut s = Scenario::builtin();
+    s.duration_s = 5.0;
+    let a = agreement(&s, "RS_Tr0.1");
+    assert!(a.within(0.01, 0.02), "{}", report(&a));
+    // The comparison sees the gust: the peaks are the study's, not noise.
+    assert!(a.peaks[2].reference > 0.3 && a.peaks[3].reference > 0.2, "{}", report(&a));
+}
+
+#[test]
+fn a_reference_with_a_different_condition_does_not_agree() {
+    // The bar discriminates: the same comparison between two conditions fails it.
+    let mut s = Scenario::builtin();
+    s.duration_s = 5.0;
+    let (fs, rs) = (s.conditions[0].clone(), s.conditions[2].clone());
+    let runs: Vec<_> = [fs, rs].iter().map(|c| run_condition(&s, c, 0, &mut |_, _| {}).unwrap()).collect();
+    let a = Agreement::between(&runs[0], &runs[1]).unwrap();
+    assert!(!a.within(0.01, 0.02), "{}", report(&a));
+    assert!(a.worst_peak().unwrap().relative_error() > 0.05, "{}", report(&a));
+}
+
+#[test]
+fn the_split_integrator_agrees_for_full_strength() {
+    // One evaluation per step instead of four; within the bar for the full-strength pilot (the
+    // reduced-strength run is not: README, "Speed and accuracy").
+    let mut s = Scenario::builtin();
+    s.duration_s = 5.0;
+    s.integrator = Integrator::Split;
+    let a = agreement(&s, "FS_Tr0.1");
+    assert!(a.within(0.01, 0.02), "{}", report(&a));
+}

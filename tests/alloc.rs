@@ -1,0 +1,49 @@
+//! No heap allocation in a step: a counting global allocator around the pilot study's coupled
+//! step (human, IK, grip, stick, aircraft) and the recorded step the study's runner takes, for
+//! each integrator. Its own test binary, so that the allocator (stats_alloc) counts only this.
+#![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
+
+use dhm::core::Integrator;
+use dhm::coupled::CoupledSim;
+use dhm::record::Recorder;
+use dhm::scenario::Scenario;
+use dhm::study::step_recorded;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+use std::alloc::System;
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// Allocations (and reallocations) made by `f`.
+fn allocations(f: impl FnOnce()) -> usize {
+    let region = Region::new(GLOBAL);
+    f();
+    let c = region.change();
+    c.allocations + c.reallocations
+}
+
+#[test]
+fn the_coupled_step_does_not_allocate() {
+    for integrator in [Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
+        let mut s = Scenario::builtin();
+        s.integrator = integrator;
+        let mut sim = CoupledSim::new(&s, &s.conditions[0]).unwrap();
+        let mut rec = Recorder::new(&sim.channel_names()).unwrap();
+        rec.reserve(1000);
+        let mut row = Vec::new();
+        // Warm-up: the first steps size the reused buffers; then into the gust (onset 0.5 s).
+        for _ in 0..500 {
+            step_recorded(&mut sim, &mut rec, &mut row).unwrap();
+        }
+        let n = allocations(|| {
+            for _ in 0..300 {
+                step_recorded(&mut sim, &mut rec, &mut row).unwrap();
+            }
+        });
+        assert_eq!(n, 0, "{integrator:?}: {n} allocations in 300 recorded coupled steps");
+        assert!(sim.time() > 0.79, "the steps ran into the gust");
+        // The counter counts: a recorder that must grow allocates.
+        let mut small = Recorder::new(&sim.channel_names()).unwrap();
+        assert!(allocations(|| step_recorded(&mut sim, &mut small, &mut row).unwrap()) > 0);
+    }
+}
