@@ -599,6 +599,16 @@ impl LimbIk {
             if better {
                 best = Some((cost, q, ev));
             }
+            // Stalled, judged on the step that led here: a vanishing step, or three steps each
+            // improving the cost by < 0.1 %, or — with the posture row on, under which the pose's
+            // cost only falls while the nullspace projector keeps the posture off the pose — a
+            // step that raised it (pose given up to posture against a binding row or bound).
+            let known = prev_cost < Real::INFINITY;
+            if known {
+                slow = if cost > (1.0 - 1e-3) * prev_cost { slow + 1 } else { 0 };
+            }
+            stalled = last_step < s.stall_tolerance || slow >= 3 || (known && had_posture && !polishing && cost > prev_cost);
+            prev_cost = cost;
             let pose_ok = ev.pos_err <= s.position_tolerance && ev.or_err <= s.orientation_tolerance;
             let posture_ok = s.posture_tolerance.is_none_or(|t| last_step <= t);
             if pose_ok && posture_ok && admissible {
@@ -615,6 +625,7 @@ impl LimbIk {
                 // progress is kept).
                 polishing = true;
                 slow = 0;
+                stalled = false;
                 prev_cost = Real::INFINITY;
             } else if stalled {
                 // Converged only if the pose is reached without collision; otherwise the target
@@ -635,10 +646,6 @@ impl LimbIk {
             iterations += 1;
             q = (q + dq).sup(&self.q_min).inf(&self.q_max);
             last_step = dq.amax();
-            // Stalled: a vanishing step, or three iterations improving the cost by < 0.1 %.
-            slow = if cost > (1.0 - 1e-3) * prev_cost { slow + 1 } else { 0 };
-            prev_cost = cost;
-            stalled = last_step < s.stall_tolerance || slow >= 3;
         };
         self.q_ref = q_out;
         Ok(IkResult {
