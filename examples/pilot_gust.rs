@@ -1,7 +1,7 @@
 //! The paper's pilot-in-the-loop gust study (paper III-B and IV), end to end.
 //!
 //! ```text
-//! cargo run --release --example pilot_gust [scenario.toml] [--gust-sweep A1,A2,...]
+//! cargo run --release --example pilot_gust [scenario.toml] [--gust-sweep A1,A2,...] [--jobs N]
 //! ```
 //!
 //! Runs every condition of the scenario (default: the built-in paper study), prints a summary
@@ -14,13 +14,23 @@
 //! prints the peak arm-joint utilisation and stick deflection from the gust's onset to 1 s after
 //! its end, and the peak utilisation within the gust itself (`out/pilot_gust/gust_sweep.csv`,
 //! `gust_sweep.png`): where the paper's strength finding appears.
+//!
+//! The conditions (and the sweep's cases) run in parallel on `--jobs N` threads (default: every
+//! core), each deterministic and independent of the others, so the files are the same bit for bit
+//! as with `--jobs 1`, and every table is in the scenario's order. On a terminal each running
+//! condition has a progress bar; otherwise (a redirected log) one line per finished condition.
 
 use dhm::record::{paper_figures, plot_panels, FigureSpec, PanelSpec, Recorder, SeriesSpec};
-use dhm::scenario::Scenario;
-use dhm::study::{run_condition, write_condition_outputs};
-use std::io::Write;
+use dhm::scenario::{Condition, Scenario};
+use dhm::study::{run_condition, write_condition_outputs, ConditionRun, Peak};
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
 use std::path::Path;
 use std::process::ExitCode;
+use std::time::Instant;
+
+/// Errors cross the pool's threads.
+type Error = Box<dyn std::error::Error + Send + Sync>;
 
 fn main() -> ExitCode {
     match run() {
@@ -32,11 +42,12 @@ fn main() -> ExitCode {
     }
 }
 
-const USAGE: &str = "usage: pilot_gust [scenario.toml] [--gust-sweep A1,A2,...]";
+const USAGE: &str = "usage: pilot_gust [scenario.toml] [--gust-sweep A1,A2,...] [--jobs N (default: every core)]";
 
-fn run() -> Result<(), Box<dyn std::error::Error>> {
+fn run() -> Result<(), Error> {
     let mut file = None;
     let mut sweep = None;
+    let mut jobs = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         match a.as_str() {
@@ -55,6 +66,13 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                 }
                 sweep = Some(amps);
             }
+            "--jobs" => {
+                let n = args.next().ok_or(USAGE)?;
+                jobs = match n.parse::<usize>() {
+                    Ok(j) if j > 0 => j,
+                    _ => return Err(format!("--jobs: '{n}' is not a number of threads (1 or more)").into()),
+                };
+            }
             _ if file.is_none() && !a.starts_with('-') => file = Some(a),
             _ => return Err(format!("unexpected argument '{a}' ({USAGE})").into()),
         }
@@ -65,36 +83,29 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     };
     let out = Path::new("out/pilot_gust");
     std::fs::create_dir_all(out).map_err(|e| format!("creating {}: {e}", out.display()))?;
+    // A local pool of --jobs threads, not rayon's global one.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs).thread_name(|i| format!("pilot_gust-{i}")).build()?;
     println!(
-        "dhm {} — scenario '{}': {} s at dt = {} s ({} steps), IK every {} step(s), {} condition(s)",
+        "dhm {} — scenario '{}': {} s at dt = {} s ({} steps), IK every {} step(s), {} condition(s), {} thread(s)",
         env!("CARGO_PKG_VERSION"),
         scenario.name,
         scenario.duration_s,
         scenario.step_s,
         scenario.n_steps(),
         scenario.ik_every_n_steps,
-        scenario.conditions.len()
+        scenario.conditions.len(),
+        pool.current_num_threads()
     );
     if let Some(amps) = sweep {
-        return gust_sweep(&scenario, &amps, out);
+        return gust_sweep(&pool, &scenario, &amps, out);
     }
     // Scene sampled at 100 Hz (or every step if the step is longer).
     let scene_every = ((0.01 / scenario.step_s).round() as usize).max(1);
-    let mut runs = Vec::new();
-    for cond in &scenario.conditions {
-        let mut last_pct = usize::MAX;
-        let mut progress = |i: usize, n: usize| {
-            let pct = 100 * i / n.max(1);
-            if pct != last_pct {
-                last_pct = pct;
-                let bar = "#".repeat(pct / 4) + &".".repeat(25 - pct / 4);
-                print!("\r  {:<10} [{bar}] {pct:>3} %", cond.name);
-                let _ = std::io::stdout().flush();
-            }
-        };
-        let run = run_condition(&scenario, cond, scene_every, &mut progress)?;
-        println!(
-            "  ({:.1} s wall, setup {:.1} s; right-arm IK: {} of {} calls not converged, worst {:.2} mm / {:.2} deg; solution held in {} step(s))",
+    let cases: Vec<Case> = scenario.conditions.iter().map(|c| Case { label: c.name.clone(), scenario: &scenario, condition: c }).collect();
+    let (runs, timing) = run_cases(&pool, &cases, scene_every, "writing its CSV and MCAP", |_, run| {
+        write_condition_outputs(out, &scenario, &run)?;
+        let detail = format!(
+            "{:.1} s stepping, setup {:.1} s; right-arm IK: {} of {} calls not converged, worst {:.2} mm / {:.2} deg; solution held in {} step(s)",
             run.wall_s,
             run.setup_wall_s,
             run.ik.not_converged,
@@ -103,9 +114,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             run.ik.worst_orientation_error_rad.to_degrees(),
             run.ik_failures
         );
-        write_condition_outputs(out, &scenario, &run)?;
-        runs.push(run);
-    }
+        Ok((run, detail))
+    })?;
     let pairs: Vec<(&str, &Recorder)> = runs.iter().map(|r| (r.condition.name.as_str(), &r.recorder)).collect();
     // Fig. 8 shows the joints of the reduced-strength condition, as in the paper (else the first).
     let detail = runs.iter().position(|r| r.condition.strength_factor < 1.0).unwrap_or(0);
@@ -134,6 +144,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             run.real_time_factor()
         );
     }
+    println!("{}", timing.describe("setup, stepping and files; the table's wall and RTF: stepping alone"));
     println!("\nwrote under {}:", out.display());
     for run in &runs {
         println!("  {0}.csv, {0}.mcap", run.condition.name);
@@ -144,50 +155,178 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
+/// One run for the pool: a condition of a scenario (the gust sweep's scenarios differ in the
+/// amplitude), named in the progress output by `label`.
+struct Case<'a> {
+    label: String,
+    scenario: &'a Scenario,
+    condition: &'a Condition,
+}
+
+/// The wall times of a [`run_cases`].
+struct Timing {
+    /// Runs.
+    n: usize,
+    /// Threads of the pool.
+    threads: usize,
+    /// From the first run's start to the last one's end (s).
+    elapsed_s: f64,
+    /// Each run's own wall time from its start to its end, added up (s): what running them one
+    /// after another would take if each ran as fast alone. Measured while the other runs shared
+    /// the machine, so more than a serial run takes when sharing slows each (a process outside
+    /// the pool on one of the cores, caches, memory bandwidth): the speed-up over it is an upper
+    /// bound of the speed-up over `--jobs 1`.
+    sum_s: f64,
+}
+
+impl Timing {
+    /// The elapsed wall time and the speed-up over the runs' added wall times; `what` says what
+    /// a run's wall time covers.
+    fn describe(&self, what: &str) -> String {
+        format!(
+            "\n{} run(s) on {} thread(s) in {:.2} s wall; their own wall times ({what}) add up to {:.2} s: \
+             speed-up {:.2} (at most; each run is slowed by what shares the machine with it, --jobs 1 gives the \
+             serial time)",
+            self.n,
+            self.threads,
+            self.elapsed_s,
+            self.sum_s,
+            self.sum_s / self.elapsed_s.max(1e-12)
+        )
+    }
+}
+
+/// Runs every case on `pool` and, for each, `finish(case, run)` on the same thread (the files,
+/// the peaks of a sweep; `finishing` says which on its bar), which returns the value to keep and
+/// the end of the line that reports the case finished. Returns the values in the order of
+/// `cases`, whatever order they finish in.
+///
+/// Progress goes to stdout: one bar per running case on a terminal (indicatif, at most 20
+/// redraws a second); when stdout is not a terminal the bars are hidden and the only output is
+/// the line per finished case.
+fn run_cases<T, F>(pool: &rayon::ThreadPool, cases: &[Case], scene_every: usize, finishing: &str, finish: F) -> Result<(Vec<T>, Timing), Error>
+where
+    T: Send,
+    F: Fn(&Case, ConditionRun) -> Result<(T, String), Error> + Sync,
+{
+    let bars = MultiProgress::with_draw_target(ProgressDrawTarget::stdout());
+    let style = ProgressStyle::with_template("  {prefix:<16} [{bar:25}] {percent:>3} %  {elapsed}  {msg}")?;
+    let style = style.progress_chars("#.");
+    let label_width = cases.iter().map(|c| c.label.chars().count()).max().unwrap_or(0);
+    let t0 = Instant::now();
+    let done = pool.install(|| {
+        cases
+            .par_iter()
+            .map(|case| -> Result<(T, f64), Error> {
+                let t = Instant::now();
+                let bar = bars.add(ProgressBar::new(1).with_style(style.clone()).with_prefix(case.label.clone()));
+                bar.set_message("trim and settling");
+                let mut stepping = false;
+                let run = run_condition(case.scenario, case.condition, scene_every, &mut |i, n| {
+                    if !stepping {
+                        stepping = true;
+                        bar.set_message("");
+                        bar.set_length(n as u64);
+                    }
+                    bar.set_position(i as u64);
+                });
+                bar.set_message(finishing.to_string());
+                let result = run.map_err(Error::from).and_then(|run| finish(case, run));
+                bar.finish_and_clear();
+                bars.remove(&bar);
+                let (value, detail) = result?;
+                let wall_s = t.elapsed().as_secs_f64();
+                // Above the bars on a terminal; a plain line in a log.
+                bars.suspend(|| println!("  {:<label_width$}  done in {wall_s:.2} s: {detail}", case.label));
+                Ok((value, wall_s))
+            })
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    let elapsed_s = t0.elapsed().as_secs_f64();
+    let timing = Timing { n: cases.len(), threads: pool.current_num_threads(), elapsed_s, sum_s: done.iter().map(|d| d.1).sum() };
+    Ok((done.into_iter().map(|d| d.0).collect(), timing))
+}
+
+/// One row of the gust sweep.
+struct SweepRow {
+    amplitude_mps: f64,
+    condition: String,
+    util: Peak,
+    in_gust: Peak,
+    /// The larger of the lateral and fore-aft peak deflections (rad).
+    deflection_rad: f64,
+}
+
 /// Runs every condition for each gust amplitude and prints, per amplitude and condition, the
 /// peak utilisation of the right arm's joints and the peak stick deflection from the gust's onset
 /// to 1 s after its end, and the peak utilisation within the gust; writes `gust_sweep.csv` and
 /// `gust_sweep.png`. Runs are 5 s long (the shortest a scenario allows) when the scenario's are
-/// longer.
-fn gust_sweep(base: &Scenario, amps: &[f64], out: &Path) -> Result<(), Box<dyn std::error::Error>> {
+/// longer. All amplitudes × conditions run at once on `pool`.
+fn gust_sweep(pool: &rayon::ThreadPool, base: &Scenario, amps: &[f64], out: &Path) -> Result<(), Error> {
     let mut amps = amps.to_vec();
     amps.sort_by(f64::total_cmp);
     let mut sc = base.clone();
     sc.duration_s = sc.duration_s.min(5.0);
     let (lo, end) = (sc.gust.onset_s, sc.gust.onset_s + sc.gust.duration_s);
     let hi = end + 1.0;
+    let scenarios = amps
+        .iter()
+        .map(|&a| {
+            let mut s = sc.clone();
+            s.gust.amplitude_mps = a;
+            s.validate()?;
+            Ok(s)
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
+    let cases: Vec<Case> = scenarios
+        .iter()
+        .flat_map(|s| {
+            let label = |c: &Condition| format!("A={} {}", s.gust.amplitude_mps, c.name);
+            s.conditions.iter().map(move |c| Case { label: label(c), scenario: s, condition: c })
+        })
+        .collect();
+    let (rows, timing) = run_cases(pool, &cases, 0, "peaks", |case, run| {
+        let util = run.peak_utilisation(lo, hi)?;
+        let in_gust = run.peak_utilisation(lo, end)?;
+        let [ail, ele] = run.peak_stick_deflection(lo, hi)?;
+        let detail = format!("peak utilisation {:.1} % ({})", 100.0 * util.value, util.joint);
+        let row = SweepRow {
+            amplitude_mps: case.scenario.gust.amplitude_mps,
+            condition: case.condition.name.clone(),
+            util,
+            in_gust,
+            deflection_rad: ail.value.max(ele.value),
+        };
+        Ok((row, detail))
+    })?;
+
     let mut csv = String::from(
         "gust_amplitude_mps,condition,peak_util_1,peak_util_joint,peak_util_time_s,in_gust_peak_util_1,in_gust_peak_util_joint,peak_stick_deflection_rad\n",
     );
+    println!();
     println!(
         "{:>7} {:<10} {:>9} {:<18} {:>7}   {:>12} {:<18} {:>12}",
         "A [m/s]", "condition", "util [%]", "joint", "at [s]", "in gust [%]", "joint", "|Δφ*| [deg]"
     );
     // One recorder per condition with the amplitude as its "time" column, for the figure.
     let mut curves = sc.conditions.iter().map(|_| Recorder::new(&["peak_util_1", "peak_stick_deflection_rad"])).collect::<Result<Vec<_>, _>>()?;
-    for &a in &amps {
-        sc.gust.amplitude_mps = a;
-        sc.validate()?;
-        for (cond, curve) in sc.conditions.iter().zip(&mut curves) {
-            let run = run_condition(&sc, cond, 0, &mut |_, _| {})?;
-            let util = run.peak_utilisation(lo, hi)?;
-            let in_gust = run.peak_utilisation(lo, end)?;
-            let [ail, ele] = run.peak_stick_deflection(lo, hi)?;
-            let defl = ail.value.max(ele.value);
-            println!(
-                "{a:>7.1} {:<10} {:>9.1} {:<18} {:>7.3}   {:>12.1} {:<18} {:>12.2}",
-                cond.name,
-                100.0 * util.value,
-                util.joint,
-                util.time_s,
-                100.0 * in_gust.value,
-                in_gust.joint,
-                defl.to_degrees()
-            );
-            csv += &format!("{a},{},{},{},{},{},{},{}\n", cond.name, util.value, util.joint, util.time_s, in_gust.value, in_gust.joint, defl);
-            curve.push(a, &[util.value, defl])?;
-        }
+    for (i, r) in rows.iter().enumerate() {
+        let curve = &mut curves[i % sc.conditions.len()];
+        let (a, util, in_gust, defl) = (r.amplitude_mps, &r.util, &r.in_gust, r.deflection_rad);
+        println!(
+            "{a:>7.1} {:<10} {:>9.1} {:<18} {:>7.3}   {:>12.1} {:<18} {:>12.2}",
+            r.condition,
+            100.0 * util.value,
+            util.joint,
+            util.time_s,
+            100.0 * in_gust.value,
+            in_gust.joint,
+            defl.to_degrees()
+        );
+        csv += &format!("{a},{},{},{},{},{},{},{}\n", r.condition, util.value, util.joint, util.time_s, in_gust.value, in_gust.joint, defl);
+        curve.push(a, &[util.value, defl])?;
     }
+    println!("{}", timing.describe("setup, stepping and peaks"));
     let path = out.join("gust_sweep.csv");
     std::fs::write(&path, csv).map_err(|e| format!("writing {}: {e}", path.display()))?;
     let fig = FigureSpec {

@@ -580,7 +580,6 @@ impl LimbIk {
         let mut iterations = 0usize;
         let mut qp_iterations = 0u32;
         let mut last_step = Real::INFINITY;
-        let mut stalled = false;
         let mut polishing = false;
         let mut had_posture = false;
         let mut slow = 0u32;
@@ -607,7 +606,7 @@ impl LimbIk {
             if known {
                 slow = if cost > (1.0 - 1e-3) * prev_cost { slow + 1 } else { 0 };
             }
-            stalled = last_step < s.stall_tolerance || slow >= 3 || (known && had_posture && !polishing && cost > prev_cost);
+            let stalled = last_step < s.stall_tolerance || slow >= 3 || (known && had_posture && !polishing && cost > prev_cost);
             prev_cost = cost;
             let pose_ok = ev.pos_err <= s.position_tolerance && ev.or_err <= s.orientation_tolerance;
             let posture_ok = s.posture_tolerance.is_none_or(|t| last_step <= t);
@@ -625,7 +624,6 @@ impl LimbIk {
                 // progress is kept).
                 polishing = true;
                 slow = 0;
-                stalled = false;
                 prev_cost = Real::INFINITY;
             } else if stalled {
                 // Converged only if the pose is reached without collision; otherwise the target
