@@ -1,7 +1,7 @@
 //! `pilot_gust/step`: one coupled step of the pilot-in-the-loop gust study (issue 6) — gust,
 //! roll PID, stick reference, human (IK every step, motor control, ABA on 34 DOF), grip, stick,
-//! aircraft — at dt = 1 ms, during the gust, with RK4 (`step`, the scenario's default) and with
-//! the split integrator (`step_split`). The real-time factor of one whole condition is
+//! aircraft — at dt = 1 ms, during the gust, with the scenario's integrator (`step`: Heun) and
+//! with RK4 and the split integrator (`step_rk4`, `step_split`). The real-time factor of one whole condition is
 //! printed by `cargo run --release --example pilot_gust`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -12,10 +12,12 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("pilot_gust");
-    // `step`: the scenario's integrator (RK4); `step_split`: Integrator::Split.
-    for (name, integrator) in [("step", Integrator::Rk4), ("step_split", Integrator::Split)] {
+    // `step`: the scenario's integrator (Heun); `step_rk4`, `step_split`: the others.
+    for (name, integrator) in [("step", None), ("step_rk4", Some(Integrator::Rk4)), ("step_split", Some(Integrator::Split))] {
         let mut s = Scenario::builtin();
-        s.integrator = integrator;
+        if let Some(i) = integrator {
+            s.integrator = i;
+        }
         let cond = &s.conditions[0];
         // A system in the middle of the gust (t = 0.7 s), restarted when it reaches 3 s so every
         // measured step is from the interesting part of the run.

@@ -1,7 +1,8 @@
-//! The default run against a reference run (issue 13): RK4 at a quarter of the step, the IK at
-//! the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's peaks within 1 %,
-//! the same most loaded joint, the summary's series within 2 % of their peaks; over 5 s (the
-//! gust and the recovery) for the reduced-strength condition, the most sensitive one.
+//! The default run (Heun at 1 ms) against a reference run (issue 13): RK4 at a quarter of the
+//! step, the IK at the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's
+//! peaks within 1 %, the same most loaded joint, the summary's series within 2 % of their
+//! peaks; over 5 s (the gust and the recovery) for the reduced-strength condition, the most
+//! sensitive one.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm::accuracy::Agreement;

@@ -24,7 +24,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 
 #[test]
 fn the_coupled_step_does_not_allocate() {
-    for integrator in [Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
+    for integrator in [Integrator::Heun, Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
         let mut s = Scenario::builtin();
         s.integrator = integrator;
         let mut sim = CoupledSim::new(&s, &s.conditions[0]).unwrap();

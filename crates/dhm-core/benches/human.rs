@@ -16,6 +16,7 @@ fn bench(c: &mut Criterion) {
         ("step_ik_every_10", 10, Integrator::Rk4),
         ("step_ik_every_step_euler", 1, Integrator::SemiImplicitEuler),
         ("step_ik_every_step_split", 1, Integrator::Split),
+        ("step_ik_every_step_heun", 1, Integrator::Heun),
     ] {
         let mut h = Human::builtin().expect("the built-in human builds");
         h.set_ik_every(ik_every);

@@ -14,6 +14,9 @@ pub enum Integrator {
     Rk4,
     /// Semi-implicit (symplectic) Euler: v += dt·q̈, then q += dt·v; other states explicit Euler.
     SemiImplicitEuler,
+    /// Heun's method (the explicit trapezoidal rule, Runge–Kutta of order 2): two evaluations
+    /// per step.
+    Heun,
     /// One evaluation of ẋ per step, each part by the method its dynamics call for: the
     /// skeleton by semi-implicit Euler (as [`Self::SemiImplicitEuler`]); the linear filters
     /// (every PT1 filter and the critically damped reference filters) *exactly* for their inputs
@@ -113,6 +116,14 @@ impl Integrator {
                 x.axpy(dt / 3.0, k3, 1.0);
                 x.axpy(dt / 6.0, k4, 1.0);
                 Ok((w1 + w4) * (1.0 / 6.0) + (w2 + w3) * (1.0 / 3.0))
+            }
+            Integrator::Heun => {
+                xtmp.copy_from(x0);
+                xtmp.axpy(dt, k1, 1.0);
+                let w2 = f(xtmp, k2, false)?;
+                x.axpy(dt / 2.0, k1, 1.0);
+                x.axpy(dt / 2.0, k2, 1.0);
+                Ok((w1 + w2) * 0.5)
             }
             Integrator::SemiImplicitEuler | Integrator::Split => {
                 // v first, then q with the new v; the rest explicit Euler.

@@ -277,6 +277,7 @@ fn integrator_name(i: Integrator) -> &'static str {
         Integrator::Rk4 => "rk4",
         Integrator::SemiImplicitEuler => "semi_implicit_euler",
         Integrator::Split => "split",
+        Integrator::Heun => "heun",
     }
 }
 
@@ -401,7 +402,8 @@ impl Human {
         self.inner.reset(&seat);
     }
 
-    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default),
+    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default), `'heun'`
+    /// (Runge–Kutta 2: two evaluations per step),
     /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
     /// `'split'` (one evaluation per step: the skeleton semi-implicit, the linear filters exact
     /// for inputs held over the step, K_a and D_a explicit Euler).
@@ -410,7 +412,8 @@ impl Human {
             "rk4" => Integrator::Rk4,
             "semi_implicit_euler" => Integrator::SemiImplicitEuler,
             "split" => Integrator::Split,
-            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4', 'semi_implicit_euler' or 'split', got '{integrator}'"))),
+            "heun" => Integrator::Heun,
+            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4', 'heun', 'semi_implicit_euler' or 'split', got '{integrator}'"))),
         };
         self.inner.set_integrator(self.integrator);
         Ok(())
