@@ -210,10 +210,17 @@ fn seat_reaction_is_the_momentum_the_seat_gives_up() {
         // limits and passive limits inside a step (their local error is O(dt²) but they
         // are rare in this reach).
         (Integrator::Rk4, 1e-5),
+        // Heun: the reaction is the two stages' mean, the trapezoidal quadrature Heun applies to
+        // v; the local error is O(dt³/T²), at most (dt/T)² ≈ 4e-4 of the momentum step on the
+        // fastest time scale, 1e-5 measured on this reach; 1e-4 bounds it (and fails with the
+        // first stage's wrench alone, which is off by O(dt/T)).
+        (Integrator::Heun, 1e-4),
         // Semi-implicit Euler: the reaction is the first stage's, and q moves with the new v:
         // the local error is O(dt²) · d/dt(R), i.e. (dt/T) ≈ 2e-2 of the momentum step at the
         // peak of the reach; 5e-2 bounds it.
         (Integrator::SemiImplicitEuler, 5e-2),
+        // Split: the skeleton steps as semi-implicit Euler does (the filters do not enter P).
+        (Integrator::Split, 5e-2),
     ] {
         let rows = reach_momentum_run(integrator);
         let peak_lin = rows.iter().map(|r| r.2).fold(0.0, Real::max);
