@@ -348,7 +348,7 @@ impl Human {
         let seat = inputs.seat.base_motion();
         self.q_ik0.copy_from(&self.state.q_ik);
         if self.state.steps % self.ik_every == 0 {
-            if let Err(e) = self.run_ik(&seat, &inputs.targets) {
+            if let Err(e) = self.run_ik(&inputs.targets) {
                 self.state.q_ik.copy_from(&self.q_ik0);
                 return Err(e);
             }
@@ -403,20 +403,15 @@ impl Human {
         Ok(&self.out)
     }
 
-    fn run_ik(&mut self, seat: &BaseMotion, targets: &[Option<SpatialTransform>; 4]) -> Result<(), HumanError> {
-        let nv = self.layout.nv;
-        self.q_s.copy_from(&self.state.x.rows(0, nv));
-        algo::forward_kinematics(&self.hm.model, &mut self.data, seat, &self.q_s).map_err(|e| HumanError::Dim {
-            what: e.what,
-            expected: e.expected,
-            got: e.got,
-        })?;
+    /// The IK of every limb with a target; the limb base poses from the read-access kinematics
+    /// (the poses at the current state relative to the seat, which is the base at identity).
+    fn run_ik(&mut self, targets: &[Option<SpatialTransform>; 4]) -> Result<(), HumanError> {
         for (k, l) in self.limbs.iter_mut().enumerate() {
             let out = &mut self.out.limbs[k];
             out.ik_held = false;
             out.ik = None;
             if let Some(target) = &targets[k] {
-                match l.solve_ik(&self.data, target, &mut self.state.q_ik) {
+                match l.solve_ik(&self.kin, target, &mut self.state.q_ik) {
                     Ok(Some(r)) => out.ik = Some(r),
                     Ok(None) => out.ik_held = true,
                     Err(source) => return Err(HumanError::Ik { limb: l.chain.limb, source }),
