@@ -242,33 +242,80 @@ fn rk4_unactuated(model: &Model, data: &mut dhm_core::Data, base: &BaseMotion, q
     *v += (a1 + a2 * 2.0 + a3 * 2.0 + a4) * (dt / 6.0);
 }
 
+/// The energy tests' cases: model, horizon [s], step dt [s], bound on the energy error at dt
+/// relative to the energy scale. From a seeded state (q, q̇ uniform in ±1 rad, ±1 rad/s) the
+/// unactuated motion in gravity is chaotic and sooner or later passes near the coordinate
+/// singularity of a three-axis joint (middle angle at ±90°, where the outer two axes align and
+/// their rates diverge: from the human's state, the neck at 0.52 s and the right shoulder at
+/// 0.56 s, 790 rad/s). There no fixed step is accurate, and after it the trajectory depends on
+/// round-off (a 1-ulp change of an inertia once blew a 5 s run up to 3e36 J). Each horizon ends
+/// well before the first such passage (the test checks that the step resolved the motion,
+/// max |q̇| dt < 0.1 rad; seen 0.015, 0.014, 0.062): there the trajectory, hence the energy
+/// error, is a smooth function of the model and the start. The bounds are 35-50 times the errors
+/// seen (arm7 2.6e-10, human 1.9e-10, random tree 2.8e-7 of the scale); the random tree has
+/// light, stiffly coupled bodies and so faster dynamics than the arm.
+fn energy_cases() -> [(Model, Real, Real, Real); 3] {
+    [(samples::arm7(), 5.0, 5e-4, 1e-8), (human(), 0.4, 5e-4, 1e-8), (samples::random_tree(12, 3), 1.0, 5e-4, 1e-5)]
+}
+
+/// One unactuated RK4 run of the energy tests.
+struct EnergyRun {
+    /// Largest |E(t) − E(0)| over the run \[J\].
+    drift: Real,
+    /// The energy exchanged, not the (arbitrary) potential datum: max(|E(0)|, largest kinetic
+    /// energy, 1 J) \[J\].
+    scale: Real,
+    /// Largest joint-angle increment of one step, max |q̇| dt \[rad\].
+    max_step_rad: Real,
+    /// The state at the start and at the end.
+    q0: DVec,
+    v0: DVec,
+    q: DVec,
+    v: DVec,
+}
+
+fn energy_run(model: &Model, t_end: Real, dt: Real) -> EnergyRun {
+    let mut data = model.make_data();
+    let base = BaseMotion::fixed(G);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let (q0, v0) = (rand_vec(&mut rng, model.nv(), 1.0), rand_vec(&mut rng, model.nv(), 1.0));
+    let (mut q, mut v) = (q0.clone(), v0.clone());
+    let energies = |data: &mut dhm_core::Data, q: &DVec, v: &DVec| {
+        let ke = algo::kinetic_energy(model, data, &base, q, v).unwrap();
+        (ke + algo::potential_energy(model, data, &base, q, &G).unwrap(), ke)
+    };
+    let (e0, ke0) = energies(&mut data, &q, &v);
+    let (mut drift, mut ke_max, mut max_step_rad): (Real, Real, Real) = (0.0, ke0, v.amax() * dt);
+    for _ in 0..(t_end / dt).round() as usize {
+        rk4_unactuated(model, &mut data, &base, &mut q, &mut v, dt);
+        let (e, ke) = energies(&mut data, &q, &v);
+        if !e.is_finite() {
+            drift = Real::INFINITY;
+            break;
+        }
+        drift = drift.max((e - e0).abs());
+        ke_max = ke_max.max(ke);
+        max_step_rad = max_step_rad.max(v.amax() * dt);
+    }
+    EnergyRun { drift, scale: e0.abs().max(ke_max).max(1.0), max_step_rad, q0, v0, q, v }
+}
+
 #[test]
 fn unactuated_chain_conserves_energy_and_kinetic_energy_is_quadratic_form() {
-    // Bounds: relative drift of total energy over 5 s at dt = 0.5 ms (RK4). The random tree has
-    // light, stiffly coupled bodies and so faster dynamics than the arm.
-    for (model, rel_bound) in [(samples::arm7(), 1e-6), (human(), 1e-3), (samples::random_tree(12, 3), 2e-4)] {
+    for (model, t_end, dt, rel_bound) in energy_cases() {
+        let run = energy_run(&model, t_end, dt);
+        let name = &model.name;
+        assert!(run.drift < rel_bound * run.scale, "{name}: energy drift {:e} J of scale {} J over {t_end} s", run.drift, run.scale);
+        // With the energy conserved, a step that did not resolve the motion means a singular
+        // passage within the horizon (choose a shorter one).
+        assert!(run.max_step_rad < 0.1, "{name}: max |q̇| dt = {} rad within {t_end} s", run.max_step_rad);
+        // ½ q̇ᵀ M q̇ = Σ ½ vᵢᵀ Iᵢ vᵢ, at the start and at the end.
         let mut data = model.make_data();
-        let base = BaseMotion::fixed(G);
-        let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let mut q = rand_vec(&mut rng, model.nv(), 1.0);
-        let mut v = rand_vec(&mut rng, model.nv(), 1.0);
-        let energy = |data: &mut dhm_core::Data, q: &DVec, v: &DVec| {
-            algo::kinetic_energy(&model, data, &base, q, v).unwrap() + algo::potential_energy(&model, data, &base, q, &G).unwrap()
-        };
-        // ½ vᵀ M v = Σ ½ vᵢᵀ Iᵢ vᵢ
-        let ke = algo::kinetic_energy(&model, &mut data, &base, &q, &v).unwrap();
-        let m = algo::crba(&model, &mut data, &q).unwrap().clone();
-        assert!((ke - 0.5 * v.dot(&(&m * &v))).abs() < 1e-10 * (1.0 + ke));
-        let e0 = energy(&mut data, &q, &v);
-        let dt = 5e-4;
-        let mut max_drift: Real = 0.0;
-        for _ in 0..(5.0 / dt) as usize {
-            rk4_unactuated(&model, &mut data, &base, &mut q, &mut v, dt);
-            max_drift = max_drift.max((energy(&mut data, &q, &v) - e0).abs());
+        for (q, v) in [(&run.q0, &run.v0), (&run.q, &run.v)] {
+            let ke = algo::kinetic_energy(&model, &mut data, &BaseMotion::fixed(G), q, v).unwrap();
+            let m = algo::crba(&model, &mut data, q).unwrap().clone();
+            assert!((ke - 0.5 * v.dot(&(&m * v))).abs() < 1e-10 * (1.0 + ke), "{name}: ½ q̇ᵀ M q̇ ≠ T = {ke} J");
         }
-        // Scale: the energy exchanged, not the (arbitrary) potential datum.
-        let ke_scale = e0.abs().max(algo::kinetic_energy(&model, &mut data, &base, &q, &v).unwrap()).max(1.0);
-        assert!(max_drift < rel_bound * ke_scale, "{}: energy drift {max_drift:e} J of {e0} J over 5 s", model.name);
     }
 }
 
@@ -441,33 +488,19 @@ fn non_finite_and_mis_sized_states_are_typed_errors() {
     assert_eq!(e, format!("q: expected length {n}, got 3"));
 }
 
-/// Max |E(t) − E(0)| over `secs` of unactuated RK4 motion of the human from a seeded state.
-fn human_energy_drift(dt: Real, secs: Real) -> (Real, Real) {
-    let model = human();
-    let mut data = model.make_data();
-    let base = BaseMotion::fixed(G);
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let mut q = rand_vec(&mut rng, model.nv(), 1.0);
-    let mut v = rand_vec(&mut rng, model.nv(), 1.0);
-    let mut energy =
-        |q: &DVec, v: &DVec| algo::kinetic_energy(&model, &mut data, &base, q, v).unwrap() + algo::potential_energy(&model, &mut data, &base, q, &G).unwrap();
-    let e0 = energy(&q, &v);
-    let mut data2 = model.make_data();
-    let mut drift: Real = 0.0;
-    for _ in 0..(secs / dt).round() as usize {
-        rk4_unactuated(&model, &mut data2, &base, &mut q, &mut v, dt);
-        drift = drift.max((energy(&q, &v) - e0).abs());
-    }
-    (drift, e0)
-}
-
 #[test]
-fn human_energy_error_shrinks_at_fourth_order() {
-    // A wrong term in the dynamics leaves an energy error that does not vanish with dt; RK4's
-    // own error falls as dt⁴ (ratio 16 per halving; we require 8).
-    let (d1, e0) = human_energy_drift(1e-3, 2.0);
-    let (d2, _) = human_energy_drift(5e-4, 2.0);
-    assert!(d1 / d2 > 8.0, "drift {d1:e} J at 1 ms vs {d2:e} J at 0.5 ms (E0 = {e0} J)");
+fn energy_error_shrinks_at_fourth_order() {
+    // The exact flow conserves energy; RK4's error falls as dt⁴ while the step resolves the
+    // motion (ratio 16 per halving, seen 16.0-17.9; required 8). A wrong term in the dynamics (a
+    // sign, a frame) leaves an energy error that tends to a non-zero limit as dt → 0 and fails.
+    // The coarse run is held to the bound of `energy_cases` too, so that it cannot pass by
+    // diverging.
+    for (model, t_end, dt, rel_bound) in energy_cases() {
+        let (coarse, fine) = (energy_run(&model, t_end, dt), energy_run(&model, t_end, dt / 2.0));
+        let (d1, d2) = (coarse.drift, fine.drift);
+        assert!(coarse.max_step_rad < 0.1 && d1 < rel_bound * coarse.scale, "{}: drift {d1:e} J at dt = {dt} s", model.name);
+        assert!(d1 / d2 > 8.0, "{}: drift {d1:e} J at dt = {dt} s vs {d2:e} J at dt/2", model.name);
+    }
 }
 
 #[test]

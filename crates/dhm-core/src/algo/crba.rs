@@ -2,45 +2,297 @@
 //! nonlinear effects `b(q, q̇) = C(q, q̇) q̇ + g(q) − Jᵀ fext` (RNEA with q̈ = 0), so that
 //! `M q̈ + b = τ`.
 //!
-//! Backward pass: composite inertia `I^cᵢ = Iᵢ + Σ x I^c_child`; column i: `F = I^cᵢ sᵢ`,
-//! `M_ii = sᵢᵀF`, then `F` is carried to each ancestor j with a DOF: `M_ij = M_ji = sⱼᵀ F`.
+//! Backward pass (leaves to root), as Pinocchio's `crba` in its local convention: body i's
+//! composite inertia `I^cᵢ = Iᵢ + Σ x I^c_child` is complete when i is reached; its column
+//! `Fᵢ = I^cᵢ sᵢ`; row i of M is `M_ij = sᵢᵀ F_j` for every DOF j of i's subtree (those columns
+//! are in i's frame by then); then `I^cᵢ` moves to the parent's frame, `x I^cᵢ xᵀ`, and so do the
+//! subtree's columns, `x* F_j`, if an ancestor has a DOF. Each (ancestor, descendant) pair is
+//! computed once and written to both triangles.
+//!
+//! The composite inertias are kept about the body origin in the ten numbers that add (mass, first
+//! moment, rotational inertia about the origin). A joint whose placement has no rotation and
+//! whose axis is a coordinate axis (every joint of the built-in human) rotates in one coordinate
+//! plane: its transforms touch that plane only, and give the same numbers as the general 3×3
+//! products (whose other terms are exact zeros).
+//!
+//! | symbol | meaning |
+//! | --- | --- |
+//! | `ic` | composite inertia about the body origin, body frame |
+//! | `f` | `F_j = I^c_j s_j` of DOF j, in the frame of the body being processed |
+//! | `a` | joint axis (the angular part of `s`) |
+//! | `x` | `parent_from_body` `(R, t)` |
 
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
-use crate::math::{DMat, DVec, Vec3};
-use crate::model::{BaseMotion, Data, Model};
-use crate::spatial::{Force, Motion};
+use crate::math::{DMat, DVec, Mat3, Real, Vec3};
+use crate::model::{BaseMotion, BodyId, Data, Model};
+use crate::spatial::{Force, Inertia, SpatialTransform};
+
+/// A rigid-body (or composite) inertia about its frame's origin in the ten numbers that add
+/// (RBDA §2.13): mass m \[kg\], first moment `h = m c` [kg·m] and rotational inertia about the
+/// origin `Ī = I_c + m [c]×[c]×ᵀ` [kg·m²] (symmetric: `[xx, yy, zz, xy, xz, yz]`), all in the
+/// body frame. As a 6×6 spatial inertia: `[Ī, [h]×; [h]×ᵀ, m 1]`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct OriginInertia {
+    m: Real,
+    h: Vec3,
+    i: [Real; 6],
+}
+
+/// Index of entry (p, q) of a symmetric 3×3 matrix stored `[xx, yy, zz, xy, xz, yz]`.
+#[inline]
+const fn sym(p: usize, q: usize) -> usize {
+    match (p, q) {
+        (0, 0) => 0,
+        (1, 1) => 1,
+        (2, 2) => 2,
+        (0, 1) | (1, 0) => 3,
+        (0, 2) | (2, 0) => 4,
+        _ => 5,
+    }
+}
+
+/// The storage order of [`sym`]: (p, q) of each entry.
+const SYM_PQ: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+
+impl OriginInertia {
+    /// From mass, CoM and rotational inertia about the CoM.
+    #[inline]
+    fn from_inertia(b: &Inertia) -> Self {
+        let (m, c, ic) = (b.mass, b.com, &b.inertia_com);
+        let h = c * m;
+        // I_c + m (|c|² 1 − c cᵀ), I_c symmetrised.
+        let (xx, yy, zz) = (c.x * h.x, c.y * h.y, c.z * h.z);
+        let i = [
+            ic[(0, 0)] + (yy + zz),
+            ic[(1, 1)] + (xx + zz),
+            ic[(2, 2)] + (xx + yy),
+            0.5 * (ic[(0, 1)] + ic[(1, 0)]) - c.x * h.y,
+            0.5 * (ic[(0, 2)] + ic[(2, 0)]) - c.x * h.z,
+            0.5 * (ic[(1, 2)] + ic[(2, 1)]) - c.y * h.z,
+        ];
+        Self { m, h, i }
+    }
+
+    /// Back to mass, CoM and rotational inertia about the CoM (no mass: the CoM at the origin).
+    #[inline]
+    fn to_inertia(self) -> Inertia {
+        let (m, h, s) = (self.m, &self.h, &self.i);
+        let c = if m > 0.0 { h / m } else { Vec3::zeros() };
+        let (xx, yy, zz) = (c.x * h.x, c.y * h.y, c.z * h.z);
+        let (xy, xz, yz) = (s[3] + c.x * h.y, s[4] + c.x * h.z, s[5] + c.y * h.z);
+        Inertia { mass: m, com: c, inertia_com: Mat3::new(s[0] - (yy + zz), xy, xz, xy, s[1] - (xx + zz), yz, xz, yz, s[2] - (xx + yy)) }
+    }
+
+    /// `Ī v`.
+    #[inline]
+    fn rot_mul(&self, v: &Vec3) -> Vec3 {
+        let s = &self.i;
+        Vec3::new(s[0] * v.x + s[3] * v.y + s[4] * v.z, s[3] * v.x + s[1] * v.y + s[5] * v.z, s[4] * v.x + s[5] * v.y + s[2] * v.z)
+    }
+
+    /// `F = I s` for `s = [a; 0]`: `[Ī a; a × h]`.
+    #[inline]
+    fn mul_axis(&self, a: &Vec3) -> Force {
+        Force { angular: self.rot_mul(a), linear: a.cross(&self.h) }
+    }
+
+    /// Adds this inertia, expressed in frame p, to `out`, given `p_from_b = (R, t)` (self in b)
+    /// and `R Ī Rᵀ` (upper triangle): with `y = R h`, `h' = y + m t` and
+    /// `Ī' = R Ī Rᵀ + 2 (z·t) 1 − (z tᵀ + t zᵀ)`, `z = y + (m/2) t` (from `r' = R r + t` in
+    /// `Σ mₖ (|r|² 1 − r rᵀ)`).
+    #[inline]
+    fn add_moved(&self, rir: [Real; 6], y: Vec3, t: &Vec3, out: &mut OriginInertia) {
+        let m = self.m;
+        let z = y + t * (0.5 * m);
+        let zt2 = 2.0 * z.dot(t);
+        let o = &mut out.i;
+        o[0] += rir[0] + (zt2 - 2.0 * z.x * t.x);
+        o[1] += rir[1] + (zt2 - 2.0 * z.y * t.y);
+        o[2] += rir[2] + (zt2 - 2.0 * z.z * t.z);
+        o[3] += rir[3] - (z.x * t.y + t.x * z.y);
+        o[4] += rir[4] - (z.x * t.z + t.x * z.z);
+        o[5] += rir[5] - (z.y * t.z + t.y * z.z);
+        out.h += y + t * m;
+        out.m += m;
+    }
+
+    /// [`Self::add_moved`] for any rotation: `R Ī Rᵀ` entry (p, q) as `r_p · (Ī r_q)` with `r_p`
+    /// row p of R.
+    #[inline]
+    fn add_transformed_to(&self, x: &SpatialTransform, out: &mut OriginInertia) {
+        let r = &x.rotation;
+        let rows = [r.row(0).transpose(), r.row(1).transpose(), r.row(2).transpose()];
+        let a = [self.rot_mul(&rows[0]), self.rot_mul(&rows[1]), self.rot_mul(&rows[2])];
+        let rir = SYM_PQ.map(|(p, q)| rows[p].dot(&a[q]));
+        self.add_moved(rir, r * self.h, &x.translation, out);
+    }
+
+    /// [`Self::add_transformed_to`] for R a rotation about coordinate axis K (rows and columns K
+    /// of R are those of the identity): the same products without the exact zeros.
+    #[inline]
+    fn add_transformed_about<const K: usize>(&self, x: &SpatialTransform, out: &mut OriginInertia) {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let r = &x.rotation;
+        let s = &self.i;
+        // Ī r_q: column K of Ī for q = K, else the terms of columns i and j.
+        let col = |q: usize| {
+            if q == K {
+                Vec3::new(s[sym(0, K)], s[sym(1, K)], s[sym(2, K)])
+            } else {
+                let (ri, rj) = (r[(q, i)], r[(q, j)]);
+                Vec3::new(s[sym(0, i)] * ri + s[sym(0, j)] * rj, s[sym(1, i)] * ri + s[sym(1, j)] * rj, s[sym(2, i)] * ri + s[sym(2, j)] * rj)
+            }
+        };
+        let a = [col(0), col(1), col(2)];
+        let rir = SYM_PQ.map(|(p, q)| if p == K { a[q][K] } else { r[(p, i)] * a[q][i] + r[(p, j)] * a[q][j] });
+        self.add_moved(rir, rotate_about::<K>(r, &self.h), &x.translation, out);
+    }
+}
+
+/// `R v` for R a rotation about coordinate axis K: component K unchanged, the other two from the
+/// 2×2 block (the same products and sums as `R * v`, without the exact zeros).
+#[inline]
+fn rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = *v;
+    out[i] = r[(i, i)] * v[i] + r[(i, j)] * v[j];
+    out[j] = r[(j, i)] * v[i] + r[(j, j)] * v[j];
+    out
+}
+
+/// `x* f` for each column, with `x` a rotation about coordinate axis K and a translation (zero
+/// for the intermediate bodies of a multi-axis joint): as [`SpatialTransform::act_force`].
+#[inline]
+fn act_force_about<const K: usize>(x: &SpatialTransform, fs: &mut [Force]) {
+    let (r, t) = (&x.rotation, &x.translation);
+    if *t == Vec3::zeros() {
+        for f in fs {
+            *f = Force { angular: rotate_about::<K>(r, &f.angular), linear: rotate_about::<K>(r, &f.linear) };
+        }
+    } else {
+        for f in fs {
+            let lin = rotate_about::<K>(r, &f.linear);
+            *f = Force { angular: rotate_about::<K>(r, &f.angular) + t.cross(&lin), linear: lin };
+        }
+    }
+}
+
+/// The form of a body's `parent_from_body` rotation (see the module doc).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub(crate) enum JointRotation {
+    /// Any rotation.
+    #[default]
+    General,
+    /// A rotation about x.
+    AboutX,
+    /// A rotation about y.
+    AboutY,
+    /// A rotation about z.
+    AboutZ,
+}
+
+/// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`, and the form of
+/// its rotation: the same as `kinematics::joint_transform` (`placement · Rot(a, q)`, Rodrigues'
+/// `1 + [a]× sin q + [a]×² (1 − cos q)`) with the same roundings (only the sign of an exact zero
+/// may differ), term by term instead of two 3×3 products, and without the placement's rotation
+/// when it is the identity (as in every joint of the built-in human).
+#[inline]
+fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
+    let (s, c) = q.sin_cos();
+    let omc = 1.0 - c;
+    let (x, y, z) = (a.x, a.y, a.z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (xy, xz, yz) = ((x * y) * omc, (x * z) * omc, (y * z) * omc);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    #[rustfmt::skip]
+    let rot = Mat3::new(
+        1.0 - (zz + yy) * omc, xy - zs, ys + xz,
+        zs + xy, 1.0 - (zz + xx) * omc, yz - xs,
+        xz - ys, xs + yz, 1.0 - (yy + xx) * omc,
+    );
+    // (A non-finite q leaves no exact zeros: the general path spreads its NaN as before.)
+    let (rotation, form) = if placement.rotation == Mat3::identity() && q.is_finite() {
+        // An axis along e_K leaves row and column K of the identity in `rot`.
+        let form = match (x == 0.0, y == 0.0, z == 0.0) {
+            (false, true, true) => JointRotation::AboutX,
+            (true, false, true) => JointRotation::AboutY,
+            (true, true, false) => JointRotation::AboutZ,
+            _ => JointRotation::General,
+        };
+        (rot, form)
+    } else {
+        (placement.rotation * rot, JointRotation::General)
+    };
+    (SpatialTransform { rotation, translation: placement.translation }, form)
+}
 
 /// Fills `data.mass_matrix` (both triangles) at `q` and returns it. Updates
-/// `data.parent_from_body` only (not the world poses).
+/// `data.parent_from_body` and `data.composite` (not the world poses).
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &DVec) -> Result<&'a DMat, DimError> {
+    crba_impl(model, data, q, true)
+}
+
+/// [`crba`]; `planar: false` takes the general 3×3 path for every joint (for the tests).
+fn crba_impl<'a>(model: &Model, data: &'a mut Data, q: &DVec, planar: bool) -> Result<&'a DMat, DimError> {
     check_q(model, q)?;
     let bodies = model.bodies();
+    let n = model.nv();
     for (i, b) in bodies.iter().enumerate() {
-        let qi = b.dof.map_or(0.0, |d| q[d]);
-        data.parent_from_body[i] = super::kinematics::joint_transform(&b.joint.parent_from_joint, joint_axis(&b.joint.kind), qi);
-        data.composite[i] = b.inertia;
+        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
+            _ => (b.joint.parent_from_joint, JointRotation::General),
+        };
+        data.parent_from_body[i] = x;
+        data.crb_rotation[i] = if planar { form } else { JointRotation::General };
+        data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
     }
+    let mm = data.mass_matrix.as_mut_slice();
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            let mut f: Force = data.composite[i].mul_motion(&Motion::new(*ax, Vec3::zeros()));
-            data.mass_matrix[(d, d)] = ax.dot(&f.angular);
-            let mut j = i;
-            while let Some(p) = bodies[j].parent {
-                f = data.parent_from_body[j].act_force(&f);
-                j = p.0;
-                if let (Some(dj), Some(axj)) = (bodies[j].dof, joint_axis(&bodies[j].joint.kind)) {
-                    let mij = axj.dot(&f.angular);
-                    data.mass_matrix[(d, dj)] = mij;
-                    data.mass_matrix[(dj, d)] = mij;
+        let ic = data.crb_inertia[i];
+        let dofs = model.subtree_dofs(BodyId(i));
+        // Whether an ancestor has a DOF (else the columns are not needed above).
+        let carry = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) => {
+                data.crb_force[d] = ic.mul_axis(a);
+                for (j, f) in dofs.clone().zip(&data.crb_force[dofs.clone()]) {
+                    let mij = a.dot(&f.angular);
+                    mm[d * n + j] = mij;
+                    mm[j * n + d] = mij;
+                }
+                model.dof_parent(d).is_some()
+            }
+            _ => true,
+        };
+        if let Some(p) = b.parent {
+            let x = &data.parent_from_body[i];
+            let cols = if carry { dofs } else { dofs.start..dofs.start };
+            let (icp, fs) = (&mut data.crb_inertia[p.0], &mut data.crb_force[cols]);
+            match data.crb_rotation[i] {
+                JointRotation::AboutX => {
+                    ic.add_transformed_about::<0>(x, icp);
+                    act_force_about::<0>(x, fs);
+                }
+                JointRotation::AboutY => {
+                    ic.add_transformed_about::<1>(x, icp);
+                    act_force_about::<1>(x, fs);
+                }
+                JointRotation::AboutZ => {
+                    ic.add_transformed_about::<2>(x, icp);
+                    act_force_about::<2>(x, fs);
+                }
+                JointRotation::General => {
+                    ic.add_transformed_to(x, icp);
+                    for f in fs {
+                        *f = x.act_force(f);
+                    }
                 }
             }
         }
-        if let Some(p) = b.parent {
-            let ci = data.composite[i].transformed(&data.parent_from_body[i]);
-            data.composite[p.0] = data.composite[p.0] + ci;
-        }
+    }
+    for (c, ic) in data.composite.iter_mut().zip(&data.crb_inertia) {
+        *c = ic.to_inertia();
     }
     // Entries between DOFs on different branches are never written: they stay zero from
     // `Data::new`.
@@ -56,4 +308,144 @@ pub fn nonlinear_effects<'a>(model: &Model, data: &'a mut Data, base: &BaseMotio
     super::rnea::rnea_impl(model, data, base, q, v, None, fext)?;
     data.nle.copy_from(&data.tau);
     Ok(&data.nle)
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::math::Mat6;
+    use crate::spatial::rotation_about;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn rand3(rng: &mut ChaCha8Rng, s: Real) -> Vec3 {
+        Vec3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s))
+    }
+
+    /// The 6×6 spatial inertia `[Ī, [h]×; [h]×ᵀ, m 1]`.
+    fn spatial(o: &OriginInertia) -> Mat6 {
+        let s = &o.i;
+        let ib = Mat3::new(s[0], s[3], s[4], s[3], s[1], s[5], s[4], s[5], s[2]);
+        let hx = crate::math::skew(&o.h);
+        let mut m = Mat6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&ib);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Mat3::identity() * o.m));
+        m
+    }
+
+    /// The unit axes the fast path recognises, both signs, and general ones.
+    fn axes(rng: &mut ChaCha8Rng) -> Vec<Vec3> {
+        let mut v: Vec<Vec3> = (0..3).flat_map(|k| [Vec3::ith(k, 1.0), Vec3::ith(k, -1.0)]).collect();
+        v.extend((0..6).map(|_| rand3(rng, 1.0).normalize()));
+        v
+    }
+
+    #[test]
+    fn revolute_transform_is_the_kinematics_joint_transform() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        for a in axes(&mut rng) {
+            let coordinate_axis = a.iter().filter(|x| **x == 0.0).count() == 2;
+            for placement in [
+                SpatialTransform::from_translation(rand3(&mut rng, 0.5)),
+                SpatialTransform::new(rotation_about(&rand3(&mut rng, 1.0).normalize(), 0.7), rand3(&mut rng, 0.5)),
+            ] {
+                for _ in 0..50 {
+                    let q = rng.random_range(-4.0..4.0);
+                    let (x, form) = revolute_transform(&placement, &a, q);
+                    let x_ref = super::super::kinematics::joint_transform(&placement, Some(&a), q);
+                    // `==`: equal values (an exact zero of either sign).
+                    assert!(x.rotation == x_ref.rotation && x.translation == x_ref.translation, "axis {a:?}, q {q}: {x:?} vs {x_ref:?}");
+                    let planar = coordinate_axis && placement.rotation == Mat3::identity();
+                    assert_eq!(form != JointRotation::General, planar, "axis {a:?}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn origin_inertia_moves_and_adds_as_the_spatial_inertia() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        for a in axes(&mut rng) {
+            for _ in 0..20 {
+                let d = rand3(&mut rng, 0.1).abs() + Vec3::repeat(0.01);
+                let r = rotation_about(&rand3(&mut rng, 1.0).normalize(), rng.random_range(-3.0..3.0));
+                let ic = r * Mat3::from_diagonal(&Vec3::new(d.y * d.y + d.z * d.z, d.x * d.x + d.z * d.z, d.x * d.x + d.y * d.y)) * r.transpose();
+                let body = Inertia::new(rng.random_range(0.1..5.0), rand3(&mut rng, 0.3), ic);
+                let o = OriginInertia::from_inertia(&body);
+                assert!((spatial(&o) - body.to_matrix()).amax() < 1e-14, "from_inertia");
+                assert!((o.to_inertia().to_matrix() - body.to_matrix()).amax() < 1e-14, "to_inertia");
+                let (x, form) = revolute_transform(&SpatialTransform::from_translation(rand3(&mut rng, 0.5)), &a, rng.random_range(-4.0..4.0));
+                let other = OriginInertia::from_inertia(&Inertia::new(1.3, rand3(&mut rng, 0.3), Mat3::from_diagonal(&Vec3::new(0.02, 0.03, 0.04))));
+                let mut sum = other;
+                o.add_transformed_to(&x, &mut sum);
+                // I_p = ᵖX_b* I_b ᵇX_p, plus the other inertia.
+                let expected = x.force_matrix() * body.to_matrix() * x.inverse().motion_matrix() + spatial(&other);
+                assert!((spatial(&sum) - expected).amax() < 1e-13, "axis {a:?}: {:e}", (spatial(&sum) - expected).amax());
+                // The planar forms give the general form's numbers.
+                let mut planar = other;
+                match form {
+                    JointRotation::AboutX => o.add_transformed_about::<0>(&x, &mut planar),
+                    JointRotation::AboutY => o.add_transformed_about::<1>(&x, &mut planar),
+                    JointRotation::AboutZ => o.add_transformed_about::<2>(&x, &mut planar),
+                    JointRotation::General => continue,
+                }
+                assert!(planar == sum, "axis {a:?}: {planar:?} vs {sum:?}");
+                let f = Force::new(rand3(&mut rng, 2.0), rand3(&mut rng, 20.0));
+                let mut fs = [f, Force::zero()];
+                match form {
+                    JointRotation::AboutX => act_force_about::<0>(&x, &mut fs),
+                    JointRotation::AboutY => act_force_about::<1>(&x, &mut fs),
+                    _ => act_force_about::<2>(&x, &mut fs),
+                }
+                assert!(fs[0] == x.act_force(&f), "axis {a:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn composites_are_the_subtrees_inertias_in_the_body_frame() {
+        // Reference: Σ over the subtree of the body inertias moved by `Inertia::transformed` and
+        // added with `Inertia`'s `+`, poses from forward kinematics.
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        for model in [crate::HumanModel::builtin_male().unwrap().model, crate::samples::random_tree(15, 5)] {
+            let mut data = model.make_data();
+            let q = DVec::from_fn(model.nv(), |_, _| rng.random_range(-3.0..3.0));
+            crba(&model, &mut data, &q).unwrap();
+            let composite = data.composite.clone();
+            crate::algo::forward_kinematics(&model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &q).unwrap();
+            for (i, c) in composite.iter().enumerate() {
+                let body_from_world = data.world_from_body[i].inverse();
+                let mut expected = Inertia::zero();
+                for (k, b) in model.bodies().iter().enumerate() {
+                    let mut a = Some(BodyId(k));
+                    while a.is_some_and(|a| a.0 != i) {
+                        a = a.and_then(|a| model.body(a).parent);
+                    }
+                    if a.is_some() {
+                        expected = expected + b.inertia.transformed(&(body_from_world * data.world_from_body[k]));
+                    }
+                }
+                let err = (c.to_matrix() - expected.to_matrix()).amax();
+                assert!(err < 1e-13 * (1.0 + expected.mass), "{} body {i}: {c:?} vs {expected:?}", model.name);
+            }
+        }
+    }
+
+    #[test]
+    fn planar_joints_give_the_general_paths_mass_matrix() {
+        // The human: every joint on the planar path, with and without a translation.
+        let model = crate::HumanModel::builtin_male().unwrap().model;
+        let (mut d1, mut d2) = (model.make_data(), model.make_data());
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..20 {
+            let q = DVec::from_fn(model.nv(), |_, _| rng.random_range(-3.0..3.0));
+            let fast = crba_impl(&model, &mut d1, &q, true).unwrap().clone();
+            assert!(d1.crb_rotation.iter().skip(1).all(|r| *r != JointRotation::General), "the pelvis alone is fixed");
+            let general = crba_impl(&model, &mut d2, &q, false).unwrap();
+            assert!(&fast == general, "max difference {:e}", (&fast - general).amax());
+        }
+    }
 }

@@ -1,6 +1,7 @@
 //! The preallocated workspace of the algorithms (Pinocchio's `Data`, MuJoCo's `mjData`).
 
 use super::Model;
+use crate::algo::crba::{JointRotation, OriginInertia};
 use crate::math::{DMat, DVec, Mat6, Mat6x, Real, Vec6};
 use crate::spatial::{Force, Inertia, Motion, SpatialTransform};
 
@@ -34,6 +35,12 @@ pub struct Data {
     pub u: Vec<Real>,
     /// Composite rigid-body inertias (CRBA), body frames.
     pub composite: Vec<Inertia>,
+    /// Composite inertias about the body origins (CRBA's working form), body frames.
+    pub(crate) crb_inertia: Vec<OriginInertia>,
+    /// `F_j = I^c_j s_j` of each DOF j (CRBA), in the frame of the body last processed, length nv.
+    pub(crate) crb_force: Vec<Force>,
+    /// The form of each body's `parent_from_body` rotation (CRBA).
+    pub(crate) crb_rotation: Vec<JointRotation>,
     /// Joint torques [N·m] (RNEA output), length nv.
     pub tau: DVec,
     /// Joint accelerations [rad/s²] (ABA output), length nv.
@@ -65,6 +72,9 @@ impl Data {
             d: vec![0.0; nb],
             u: vec![0.0; nb],
             composite: vec![Inertia::zero(); nb],
+            crb_inertia: vec![OriginInertia::default(); nb],
+            crb_force: vec![Force::zero(); nv],
+            crb_rotation: vec![JointRotation::General; nb],
             tau: DVec::zeros(nv),
             ddq: DVec::zeros(nv),
             mass_matrix: DMat::zeros(nv, nv),
