@@ -23,7 +23,8 @@
 //!    limb's base frame (shoulder or hip, at the current torso posture) and solved, warm-started
 //!    from the last q_ik; the result `q_ik` is held until the next IK call (`human/limb.rs`).
 //! 2. The state `x` (`human/layout.rs`: q, q̇, every PT1 filter, K_a, D_a, reference filters) is
-//!    integrated with RK4 or semi-implicit Euler (`human/integrate.rs`), the inputs held over the step.
+//!    integrated by one of the [`Integrator`]s (RK4, Heun, split, semi-implicit Euler;
+//!    `human/integrate.rs`), the inputs held over the step.
 //!    Its derivative (`human/derivative.rs`):
 //!    - forward kinematics of the skeleton in the seat frame gives each limb's base motion
 //!      (the joint accelerations of the torso are left out of the limb base acceleration: the
