@@ -5,17 +5,15 @@
 //! cargo run --release --example accuracy [scenario.toml] [--duration S] [--reference-ik-every-step]
 //! ```
 //!
-//! The reference calls the IK at the run's rate (every fourth of its steps): the IK is a
-//! discrete process whose iterates start from the last call's solution, so its call rate is part
-//! of the model, as a controller's sample rate is. `--reference-ik-every-step` calls it at every
-//! reference step instead (four times as often), which measures that rate's effect too.
+//! The reference calls the IK at the run's rate ([`dhm::accuracy::reference_scenario`]);
+//! `--reference-ik-every-step` calls it at every reference step instead (four times as often),
+//! which measures that rate's effect too.
 //!
 //! Prints per condition the summary peaks of both runs and their relative error, the same-joint
 //! check of the peak utilisation, and the worst figure series (largest difference over the run
 //! relative to its peak); see [`dhm::accuracy`].
 
-use dhm::accuracy::Agreement;
-use dhm::core::Integrator;
+use dhm::accuracy::{reference_scenario, Agreement, PEAK_TOLERANCE, SERIES_TOLERANCE};
 use dhm::scenario::Scenario;
 use dhm::study::run_condition;
 use std::process::ExitCode;
@@ -55,11 +53,7 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
     if let Some(d) = duration {
         scenario.duration_s = d;
     }
-    let mut reference = scenario.clone();
-    reference.step_s = scenario.step_s / 4.0;
-    reference.integrator = Integrator::Rk4;
-    // The IK at the run's rate (module doc), or at every reference step.
-    reference.ik_every_n_steps = if ik_every_step { 1 } else { 4 * scenario.ik_every_n_steps };
+    let reference = reference_scenario(&scenario, ik_every_step);
     println!(
         "scenario '{}', {} s: run {:?} at dt = {} s, IK every {} step(s); reference RK4 at dt = {} s, IK every {} step(s)",
         scenario.name, scenario.duration_s, scenario.integrator, scenario.step_s, scenario.ik_every_n_steps, reference.step_s, reference.ik_every_n_steps
@@ -72,21 +66,8 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
             (r.join().map_err(|_| "reference run panicked"), s)
         });
         let a = Agreement::between(&r??, &s?)?;
-        println!("\n{}", cond.name);
-        println!("  {:<30} {:>14} {:>14} {:>10}", "peak over the run", "reference", "run", "error [%]");
-        for p in &a.peaks {
-            println!("  {:<30} {:>14.6} {:>14.6} {:>10.3}", p.name, p.reference, p.run, 100.0 * p.relative_error());
-        }
-        println!("  most loaded joint: {} (reference) / {} (run)", a.utilisation_joint.0, a.utilisation_joint.1);
-        println!("  the summary's series, largest difference over the run / its peak:");
-        for s in &a.series {
-            println!("    {:<30} {:>8.3} % of {:.4} at {:.3} s", s.name, 100.0 * s.relative_error(), s.reference_peak, s.at_s);
-        }
-        if let Some(s) = a.worst_figure_series() {
-            println!("  worst series of the figures: {} {:.3} % of {:.4} at {:.3} s", s.name, 100.0 * s.relative_error(), s.reference_peak, s.at_s);
-        }
-        let ok = a.within(0.01, 0.02);
-        println!("  within the bar (peaks 1 %, same joint, series 2 %): {}", if ok { "yes" } else { "NO" });
+        println!("\n{}\n{a}", cond.name);
+        let ok = a.within(PEAK_TOLERANCE, SERIES_TOLERANCE);
         all_within &= ok;
     }
     Ok(all_within)

@@ -1,7 +1,7 @@
 //! How far a run of a condition is from a reference run of the same condition: the bar a
 //! faster integration scheme or step must meet before it becomes a default (issue 13). The
-//! reference is the same scenario with a smaller step (RK4 at dt = 0.25 ms, the IK every step);
-//! the two are compared on what the study reports:
+//! reference is the same scenario with a smaller step ([`reference_scenario`]: RK4 at dt/4, the
+//! IK at the run's rate); the two are compared on what the study reports:
 //!
 //! - the **peaks** of [`ConditionRun::summary`] over the whole run: the stick's deflections off
 //!   its reference, the peak utilisation (and that it is the same joint), |φ| and |Δψ|;
@@ -14,7 +14,28 @@
 
 use crate::coupled::CoupledError;
 use crate::record::ARM_DOFS;
+use crate::scenario::Scenario;
 use crate::study::ConditionRun;
+use dhm_core::Integrator;
+use std::fmt;
+
+/// The bar a run must meet: every summary peak within 1 % of the reference's, every summary
+/// series within 2 % of its peak (issue 13).
+pub const PEAK_TOLERANCE: f64 = 0.01;
+/// See [`PEAK_TOLERANCE`].
+pub const SERIES_TOLERANCE: f64 = 0.02;
+
+/// The reference of `run`: RK4 at a quarter of its step, the IK at the run's rate (every fourth
+/// reference step) or, with `ik_every_step`, at every reference step. The IK is a discrete
+/// process whose iterates start from the last call's solution, so its call rate is part of the
+/// model, as a controller's sample rate is (README, "Speed and accuracy").
+pub fn reference_scenario(run: &Scenario, ik_every_step: bool) -> Scenario {
+    let mut reference = run.clone();
+    reference.step_s = run.step_s / 4.0;
+    reference.integrator = Integrator::Rk4;
+    reference.ik_every_n_steps = if ik_every_step { 1 } else { 4 * run.ik_every_n_steps };
+    reference
+}
 
 /// A summary peak in both runs.
 #[derive(Debug, Clone, PartialEq)]
@@ -173,5 +194,26 @@ impl Agreement {
         self.peaks.iter().all(|p| p.relative_error() <= peak_tolerance)
             && self.utilisation_joint.0 == self.utilisation_joint.1
             && self.series.iter().all(|s| s.relative_error() <= series_tolerance)
+    }
+}
+
+impl fmt::Display for Agreement {
+    /// The peaks of both runs and their errors, the most loaded joint, the summary's series,
+    /// the worst figure series and whether the bar is met.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "  {:<30} {:>14} {:>14} {:>10}", "peak over the run", "reference", "run", "error [%]")?;
+        for p in &self.peaks {
+            writeln!(f, "  {:<30} {:>14.6} {:>14.6} {:>10.3}", p.name, p.reference, p.run, 100.0 * p.relative_error())?;
+        }
+        writeln!(f, "  most loaded joint: {} (reference) / {} (run)", self.utilisation_joint.0, self.utilisation_joint.1)?;
+        writeln!(f, "  the summary's series, largest difference over the run / its peak:")?;
+        for s in &self.series {
+            writeln!(f, "    {:<30} {:>8.3} % of {:.4} at {:.3} s", s.name, 100.0 * s.relative_error(), s.reference_peak, s.at_s)?;
+        }
+        if let Some(s) = self.worst_figure_series() {
+            writeln!(f, "  worst series of the figures: {} {:.3} % of {:.4} at {:.3} s", s.name, 100.0 * s.relative_error(), s.reference_peak, s.at_s)?;
+        }
+        let ok = self.within(PEAK_TOLERANCE, SERIES_TOLERANCE);
+        write!(f, "  within the bar (peaks 1 %, same joint, series 2 %): {}", if ok { "yes" } else { "NO" })
     }
 }

@@ -5,16 +5,13 @@
 //! sensitive one.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
-use dhm::accuracy::Agreement;
+use dhm::accuracy::{reference_scenario, Agreement, PEAK_TOLERANCE, SERIES_TOLERANCE};
 use dhm::core::Integrator;
 use dhm::scenario::Scenario;
 use dhm::study::run_condition;
 
 fn agreement(run: &Scenario, condition: &str) -> Agreement {
-    let mut reference = run.clone();
-    reference.step_s = run.step_s / 4.0;
-    reference.integrator = Integrator::Rk4;
-    reference.ik_every_n_steps = 4 * run.ik_every_n_steps;
+    let reference = reference_scenario(run, false);
     let cond = run.conditions.iter().find(|c| c.name == condition).unwrap();
     std::thread::scope(|sc| {
         let r = sc.spawn(|| run_condition(&reference, cond, 0, &mut |_, _| {}).unwrap());
@@ -23,25 +20,14 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
     })
 }
 
-fn report(a: &Agreement) -> String {
-    let mut s = String::new();
-    for p in &a.peaks {
-        s += &format!("{}: {} vs {} ({:.3} %)\n", p.name, p.run, p.reference, 100.0 * p.relative_error());
-    }
-    for x in &a.series {
-        s += &format!("{}: {:.3} % of {} at {} s\n", x.name, 100.0 * x.relative_error(), x.reference_peak, x.at_s);
-    }
-    s + &format!("joint {:?}", a.utilisation_joint)
-}
-
 #[test]
 fn the_default_run_agrees_with_the_reference_run() {
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
     let a = agreement(&s, "RS_Tr0.1");
-    assert!(a.within(0.01, 0.02), "{}", report(&a));
+    assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{a}");
     // The comparison sees the gust: the peaks are the study's, not noise.
-    assert!(a.peaks[2].reference > 0.3 && a.peaks[3].reference > 0.2, "{}", report(&a));
+    assert!(a.peaks[2].reference > 0.3 && a.peaks[3].reference > 0.2, "{a}");
 }
 
 #[test]
@@ -52,8 +38,8 @@ fn a_reference_with_a_different_condition_does_not_agree() {
     let (fs, rs) = (s.conditions[0].clone(), s.conditions[2].clone());
     let runs: Vec<_> = [fs, rs].iter().map(|c| run_condition(&s, c, 0, &mut |_, _| {}).unwrap()).collect();
     let a = Agreement::between(&runs[0], &runs[1]).unwrap();
-    assert!(!a.within(0.01, 0.02), "{}", report(&a));
-    assert!(a.worst_peak().unwrap().relative_error() > 0.05, "{}", report(&a));
+    assert!(!a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{a}");
+    assert!(a.worst_peak().unwrap().relative_error() > 0.05, "{a}");
 }
 
 #[test]
@@ -64,5 +50,5 @@ fn the_split_integrator_agrees_for_full_strength() {
     s.duration_s = 5.0;
     s.integrator = Integrator::Split;
     let a = agreement(&s, "FS_Tr0.1");
-    assert!(a.within(0.01, 0.02), "{}", report(&a));
+    assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{a}");
 }
