@@ -5,7 +5,7 @@
 //! | --- | --- | --- |
 //! | `Model`, `Data`, `BaseMotion`, `rnea`, `aba`, `crba`, … | `dhm_core::{Model, Data, BaseMotion, algo}` | `src/algo.rs` |
 //! | `Human`, `SeatMotion`, `HumanState`, `HumanOutputs` | `dhm_core::Human` | `src/human.rs` |
-//! | `Aircraft`, `AircraftState`, `Controls`, `Wind`, `Trim`, `Mode`, … | the `aircraft` crate | `src/aircraft.rs` |
+//! | `Aircraft`, `AircraftState`, `Controls`, `Wind`, `Trim`, `Mode`, … | the `aircraft` crate | `src/aircraft/` (`wind.rs`: `Wind`) |
 //! | `Scenario`, `Simulation`, `Run` | `dhm::{scenario, coupled::CoupledSim, study}` | `src/study.rs` |
 //!
 //! Errors map to `dhm.errors` in one place (`src/errors.rs`); arrays in are array-likes

@@ -441,7 +441,7 @@ class Human:
 # --- end human ---
 
 # --- aircraft ---
-# src/aircraft.rs: Airplane A's 6-DOF flight model. Earth frame NED, body frame FRD at the cg,
+# src/aircraft/ (Wind: wind.rs): Airplane A's 6-DOF flight model. Earth frame NED, body frame FRD at the cg,
 # attitude the body→NED unit quaternion [x, y, z, w]; SI units and radians. Array arguments are
 # array-likes converted to float64.
 from os import PathLike
