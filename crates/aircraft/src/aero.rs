@@ -55,7 +55,9 @@ pub struct Controls {
     pub elevator: f64,
     /// Rudder angle δr (rad); + = trailing edge left (nose-left yawing moment).
     pub rudder: f64,
-    /// Thrust T (N), along body +x.
+    /// Thrust setting T_set (N): the thrust at the propulsion's reference airspeed; the thrust
+    /// along body +x follows from it and the airspeed by the airframe's
+    /// [`PropulsionModel`](crate::PropulsionModel) ([`Propulsion::thrust`](crate::Propulsion::thrust)).
     pub thrust: f64,
 }
 

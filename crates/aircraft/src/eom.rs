@@ -187,8 +187,12 @@ impl Aircraft {
 
     /// Air data at `state` for wind `wind` at time `t`.
     pub fn air_data(&self, t: f64, state: &AircraftState, wind: &Wind) -> Result<AirData, AircraftError> {
+        self.air_data_with(state, &(state.attitude.inverse() * wind.velocity_ned(t, state)))
+    }
+
+    /// [`Aircraft::air_data`] for the wind `w_b` already in body axes (m/s).
+    fn air_data_with(&self, state: &AircraftState, w_b: &Vector3<f64>) -> Result<AirData, AircraftError> {
         let air = self.atmosphere.at(state.altitude_m())?;
-        let w_b = state.attitude.inverse() * wind.velocity_ned(t, state);
         AirData::new(state.velocity_body - w_b, air.density_kg_m3, air.speed_of_sound_mps)
     }
 
@@ -213,11 +217,14 @@ impl Aircraft {
         let w = &state.omega_body;
         let mut force = Vector3::zeros();
         let mut moment = Vector3::zeros();
+        // The wind in body axes, once: the propeller's and the aerodynamics' airspeed, α̇'s terms.
+        let w_b = q_nb.inverse() * wind.velocity_ned(t, state);
         if self.options.gravity {
             force += q_nb.inverse() * Vector3::new(0.0, 0.0, m * self.gravity_mps2);
         }
         if self.options.propulsion {
-            let (f, mo) = propulsion_loads(&self.airframe.propulsion, controls.thrust);
+            let thrust = self.airframe.propulsion.thrust(controls.thrust, v.x - w_b.x);
+            let (f, mo) = propulsion_loads(&self.airframe.propulsion, thrust);
             force += f;
             moment += mo;
         }
@@ -225,14 +232,13 @@ impl Aircraft {
         let mut alpha_dot = 0.0;
         let mut air_out = None;
         if self.options.aerodynamics {
-            let air = self.air_data(t, state, wind)?;
+            let air = self.air_data_with(state, &w_b)?;
             let loads = aero_forces(&self.airframe, &air, w, controls);
             force += loads.force_body;
             moment += loads.moment_body;
             // v̇_a = b + f α̇ (x and z components), b without the α̇ term.
             let mut b = force / m - coriolis;
             if self.options.alpha_dot == AlphaDotModel::AirRelative {
-                let w_b = q_nb.inverse() * wind.velocity_ned(t, state);
                 b += w.cross(&w_b) - q_nb.inverse() * wind.acceleration_ned(t, state);
             }
             let f = loads.force_per_alpha_dot / m;

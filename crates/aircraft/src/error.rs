@@ -45,6 +45,16 @@ pub enum AircraftError {
         /// The accepted units.
         expected: String,
     },
+    /// A key whose value must be one of a few names.
+    #[error("`{field}` = \"{value}\" is not one of the accepted values: {accepted}")]
+    UnknownChoice {
+        /// Dotted path of the field.
+        field: String,
+        /// The value found in the file.
+        value: String,
+        /// The accepted values.
+        accepted: String,
+    },
     /// A value in the airframe data is out of its physical range (non-finite, negative mass, …).
     #[error("invalid value for `{field}` = {value}: {reason}")]
     InvalidValue {

@@ -40,7 +40,7 @@ pub mod trim;
 pub mod wind;
 
 pub use aero::{AirData, Controls, HingeMoments};
-pub use airframe::{Airframe, ControlLimits, Limits};
+pub use airframe::{Airframe, ControlLimits, Limits, Propulsion, PropulsionModel};
 pub use atmosphere::{AirState, Atmosphere};
 pub use eom::{Aircraft, AircraftState, AlphaDotModel, ModelOptions, SeatMotion, StateDerivative};
 pub use error::AircraftError;

@@ -41,7 +41,7 @@ pub type InputMatrix = SMatrix<f64, NX, NU>;
 pub const STATE_NAMES: [&str; NX] =
     ["u (m/s)", "v (m/s)", "w (m/s)", "p (rad/s)", "q (rad/s)", "r (rad/s)", "phi (rad)", "theta (rad)", "psi (rad)", "north (m)", "east (m)", "down (m)"];
 /// Names of the inputs (with units).
-pub const INPUT_NAMES: [&str; NU] = ["aileron (rad)", "elevator (rad)", "rudder (rad)", "thrust (N)"];
+pub const INPUT_NAMES: [&str; NU] = ["aileron (rad)", "elevator (rad)", "rudder (rad)", "thrust setting (N)"];
 
 /// Build an [`AircraftState`] from the linear state vector.
 pub fn state_from_vector(x: &SVector<f64, NX>) -> AircraftState {

@@ -1,6 +1,7 @@
 //! Trim of steady, straight, wings-level flight at a given altitude and true airspeed.
 //!
-//! Unknowns `x = (α, δe, T, β, δa, δr)`; the state is built with φ = 0, θ = α (level flight:
+//! Unknowns `x = (α, δe, T, β, δa, δr)` (T the thrust; the control is the setting that gives it,
+//! [`Propulsion::setting_for`](crate::Propulsion::setting_for)); the state is built with φ = 0, θ = α (level flight:
 //! ḣ = u sin θ − w cos θ = 0 for φ = 0), ψ = 0, ω = 0,
 //! `v_b = V (cos α cos β, sin β, sin α cos β)`. Residuals `r = (u̇, v̇, ẇ, ṗ, q̇, ṙ)` of the
 //! full nonlinear model (m/s², rad/s²). Newton's method with a central-difference Jacobian,
@@ -36,7 +37,8 @@ pub struct Trim {
     pub aileron_rad: f64,
     /// Rudder (rad).
     pub rudder_rad: f64,
-    /// Thrust (N).
+    /// Thrust (N) delivered at the trim (the thrust setting is `controls.thrust`; they are equal at
+    /// the propulsion's reference airspeed or with constant thrust).
     pub thrust_n: f64,
     /// Residual accelerations `[u̇, v̇, ẇ] (m/s²), [ṗ, q̇, ṙ] (rad/s²)` at the solution.
     pub residuals: [f64; 6],
@@ -66,9 +68,17 @@ fn trim_state(alt: f64, v: f64, alpha: f64, beta: f64) -> AircraftState {
 }
 
 impl Aircraft {
+    /// The controls of the unknowns `x` (`x[2]` the thrust, converted to its setting).
+    fn trim_controls(&self, v: f64, x: &SVector<f64, 6>) -> Controls {
+        let thrust = self.airframe.propulsion.setting_for(x[2], v * x[0].cos() * x[3].cos());
+        Controls { aileron: x[4], elevator: x[1], rudder: x[5], thrust }
+    }
+
+    /// The residuals at `x`; `self` has an unbounded thrust range (so that Newton's iterates
+    /// past the thrust limit keep a Jacobian; the limit is checked at the solution).
     fn trim_residual(&self, alt: f64, v: f64, x: &SVector<f64, 6>) -> Result<SVector<f64, 6>, AircraftError> {
         let s = trim_state(alt, v, x[0], x[3]);
-        let c = Controls { aileron: x[4], elevator: x[1], rudder: x[5], thrust: x[2] };
+        let c = self.trim_controls(v, x);
         let d = self.derivatives_unchecked(0.0, &s, &c, &Wind::None)?;
         let a = d.velocity_dot_body;
         let w = d.omega_dot_body;
@@ -84,12 +94,14 @@ impl Aircraft {
         }
         let air = self.atmosphere.at(altitude_m)?;
         let af = &self.airframe;
+        let mut unbounded = self.clone();
+        unbounded.airframe.propulsion.thrust_n = crate::airframe::Limits { min: f64::NEG_INFINITY, max: f64::INFINITY };
         let qbar = 0.5 * air.density_kg_m3 * airspeed_mps * airspeed_mps;
         let mut x = SVector::<f64, 6>::zeros();
         x[2] = qbar * af.geometry.wing_area_m2 * af.aero.cd0;
         // Central-difference steps: angles (rad), thrust (N).
         let h = SVector::<f64, 6>::from([1e-6, 1e-6, 1e-3, 1e-6, 1e-6, 1e-6]);
-        let mut r = self.trim_residual(altitude_m, airspeed_mps, &x)?;
+        let mut r = unbounded.trim_residual(altitude_m, airspeed_mps, &x)?;
         let mut iterations = 0;
         while r.amax() >= 1e-12 {
             if iterations >= 50 {
@@ -104,7 +116,7 @@ impl Aircraft {
                 let mut xm = x;
                 xp[k] += h[k];
                 xm[k] -= h[k];
-                let col = (self.trim_residual(altitude_m, airspeed_mps, &xp)? - self.trim_residual(altitude_m, airspeed_mps, &xm)?) / (2.0 * h[k]);
+                let col = (unbounded.trim_residual(altitude_m, airspeed_mps, &xp)? - unbounded.trim_residual(altitude_m, airspeed_mps, &xm)?) / (2.0 * h[k]);
                 jac.set_column(k, &col);
             }
             let dx = jac.lu().solve(&(-r)).ok_or_else(|| no_trim("singular trim Jacobian".into()))?;
@@ -114,14 +126,15 @@ impl Aircraft {
             if x.iter().any(|v| !v.is_finite()) || x[0].abs() > 1.5 {
                 return Err(no_trim("Newton diverged".into()));
             }
-            r = self.trim_residual(altitude_m, airspeed_mps, &x)?;
+            r = unbounded.trim_residual(altitude_m, airspeed_mps, &x)?;
             iterations += 1;
         }
-        let controls = Controls { aileron: x[4], elevator: x[1], rudder: x[5], thrust: x[2] };
+        let controls = self.trim_controls(airspeed_mps, &x);
         let checks = [
             ("angle of attack", x[0], af.alpha_trim_range),
             ("elevator", x[1], af.limits.elevator),
-            ("thrust", x[2], af.limits.thrust),
+            ("thrust", x[2], af.propulsion.thrust_n),
+            ("thrust setting", controls.thrust, af.limits.thrust),
             ("aileron", x[4], af.limits.aileron),
             ("rudder", x[5], af.limits.rudder),
         ];

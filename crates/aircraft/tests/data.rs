@@ -146,3 +146,17 @@ fn meaningless_airframe_values_are_rejected_naming_the_key() {
     let (_, m) = load_err(&replace("ixx = { value = 948.0", "ixx = { value = -948.0"));
     assert!(m.contains("mass.ixx") && m.contains("positive definite"), "{m}");
 }
+
+#[test]
+fn an_unknown_propulsion_model_is_refused_naming_the_key_and_the_accepted_values() {
+    let (e, m) = load_err(&replace("model = \"constant_power\"", "model = \"turbojet\""));
+    assert!(matches!(e, AircraftError::UnknownChoice { .. }), "{e:?}");
+    assert!(m.contains("propulsion.model") && m.contains("turbojet") && m.contains("constant_power") && m.contains("constant_thrust"), "{m}");
+    let (_, m) = load_err(&replace("reference_airspeed = { value = 220.1", "reference_airspeed = { value = -220.1"));
+    assert!(m.contains("propulsion.reference_airspeed"), "{m}");
+    // Both keys may be left out: constant power, at the [reference] airspeed.
+    let text = replace("model = \"constant_power\"\n", "").replacen("reference_airspeed = { value = 220.1, unit = \"ft/s\" }\n", "", 1);
+    assert_eq!(Airframe::from_toml_str(&text).expect("defaults"), Airframe::airplane_a());
+    let text = replace("model = \"constant_power\"", "model = \"constant_thrust\"");
+    assert_eq!(Airframe::from_toml_str(&text).expect("constant thrust").propulsion.model, aircraft::PropulsionModel::ConstantThrust);
+}

@@ -52,7 +52,7 @@ def test_trim_at_1500_m_and_67_mps_is_straight_and_level(aircraft: dhm.Aircraft,
 def test_the_linear_model_matches_forward_differences(aircraft: dhm.Aircraft, trim: dhm.Trim) -> None:
     a, b = aircraft.linearize(trim)
     assert a.shape == (12, 12) and b.shape == (12, 4)
-    assert len(dhm.Aircraft.state_names) == 12 and dhm.Aircraft.input_names[3] == "thrust (N)"
+    assert len(dhm.Aircraft.state_names) == 12 and dhm.Aircraft.input_names[3] == "thrust setting (N)"
     x0 = trim.state.to_vector()
     u0 = trim.controls.to_array()
     still = dhm.Wind.none()
@@ -149,6 +149,27 @@ def test_a_state_from_euler_angles_or_a_quaternion() -> None:
     s2 = dhm.AircraftState(attitude=2.0 * q)
     assert np.allclose(s2.euler, e, atol=1e-14)
     assert np.allclose(dhm.AircraftState.from_vector(s.to_vector()).to_vector(), s.to_vector(), atol=1e-12)
+
+
+def test_the_propeller_runs_at_constant_power_unless_the_file_says_constant_thrust(aircraft: dhm.Aircraft) -> None:
+    assert aircraft.airframe["propulsion"]["model"] == "constant_power"
+    text = AIRFRAME_TOML.read_text()
+    constant = dhm.Aircraft.from_toml(text.replace('model = "constant_power"', 'model = "constant_thrust"'))
+    assert constant.airframe["propulsion"]["model"] == "constant_thrust"
+    # Off the reference speed the setting differs from the thrust by u/V_ref; the flight is the same.
+    tp, tc = aircraft.trim(1500.0, 55.0), constant.trim(1500.0, 55.0)
+    assert tp.thrust_n == pytest.approx(tc.thrust_n, rel=1e-9)
+    v_ref = aircraft.airframe["propulsion"]["reference_airspeed_mps"]
+    assert tp.controls.thrust == pytest.approx(tp.thrust_n * tp.state.velocity_body[0] / v_ref, rel=1e-9)
+    assert tc.controls.thrust == pytest.approx(tc.thrust_n, rel=1e-12)
+    # The phugoid is better damped at constant power (X_u gains -T/(m u)).
+    def phugoid(ac: dhm.Aircraft) -> float:
+        t = ac.trim(1500.0, 67.09)
+        a, _ = ac.linearize(t)
+        return next(m.damping_ratio for m in dhm.Aircraft.modes(a) if m.name == "phugoid")
+    assert phugoid(aircraft) > 1.3 * phugoid(constant)
+    with pytest.raises(DataError, match="constant_thrust"):
+        dhm.Aircraft.from_toml(text.replace('model = "constant_power"', 'model = "rocket"'))
 
 
 def test_bad_input_raises_the_documented_errors(aircraft: dhm.Aircraft, trim: dhm.Trim) -> None:

@@ -36,7 +36,7 @@ pub struct AircraftState {
     pub(crate) inner: aircraft::AircraftState,
 }
 
-/// The pilot's inputs: surface angles \[rad\] and thrust \[N\].
+/// The pilot's inputs: surface angles \[rad\] and thrust setting \[N\].
 #[pyclass(module = "dhm._dhm")]
 #[derive(Clone)]
 pub struct Controls {
@@ -49,7 +49,8 @@ pub struct Controls {
     /// Rudder angle δr \[rad\]; + = trailing edge left (nose left).
     #[pyo3(get, set)]
     rudder: f64,
-    /// Thrust T \[N\] along body +x.
+    /// Thrust setting \[N\]: the thrust at the propulsion's reference airspeed (constant power,
+    /// the default: T·u = setting·V_ref), or the thrust itself (`model = "constant_thrust"`).
     #[pyo3(get, set)]
     thrust: f64,
 }
@@ -421,7 +422,7 @@ impl Trim {
     fn rudder_rad(&self) -> f64 {
         self.inner.rudder_rad
     }
-    /// Thrust \[N\].
+    /// Thrust delivered at the trim \[N\] (the setting is `controls.thrust`).
     #[getter]
     fn thrust_n(&self) -> f64 {
         self.inner.thrust_n

@@ -19,8 +19,10 @@ use nalgebra::Matrix3;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
+mod file;
+
 /// The built-in Airplane A data file (embedded).
-pub const AIRPLANE_A_TOML: &str = include_str!("../data/airplane_a.toml");
+pub const AIRPLANE_A_TOML: &str = include_str!("../../data/airplane_a.toml");
 
 /// A closed interval `[min, max]` in SI units (rad or N).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -123,10 +125,29 @@ pub struct AeroCoefficients {
     pub cn_dr: f64,
 }
 
+/// How the thrust depends on the airspeed at a fixed throttle (`[propulsion] model`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PropulsionModel {
+    /// A propeller at constant power: `T · u_a = T_set · V_ref` (u_a the airspeed along body x),
+    /// so `∂T/∂u = −T/u_a`, Roskam's `C_Tx_u = −3 C_Tx1` for Airplane A. The thrust setting
+    /// `T_set` is the thrust at the reference airspeed `V_ref`; the thrust is clamped to the
+    /// thrust range.
+    #[default]
+    ConstantPower,
+    /// The thrust equals the setting at every airspeed (`C_Tx_u = −2 C_Tx1`), the paper's model.
+    ConstantThrust,
+}
+
 /// Propulsion: thrust along body +x through the cg, propeller torque `torque_sign · C_q · T`
 /// about body x.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Propulsion {
+    /// How the thrust varies with airspeed at a fixed setting.
+    pub model: PropulsionModel,
+    /// `V_ref` (m/s): the true airspeed at which a thrust setting gives its own value in thrust
+    /// ([`PropulsionModel::ConstantPower`]); by default the `[reference]` airspeed.
+    pub reference_airspeed_mps: f64,
     /// Thrust range (N); the paper: [0, 2700].
     pub thrust_n: Limits,
     /// C_q (m); the paper: 0.1.
@@ -136,7 +157,30 @@ pub struct Propulsion {
     pub torque_sign: f64,
 }
 
-/// Control-surface deflection limits (rad) and thrust limits (N).
+impl Propulsion {
+    /// Thrust (N) for the setting `setting_n` (N) at the air-relative velocity's body-x
+    /// component `axial_airspeed_mps` (m/s; held at ≥ 1 m/s in the constant-power model).
+    pub fn thrust(&self, setting_n: f64, axial_airspeed_mps: f64) -> f64 {
+        match self.model {
+            PropulsionModel::ConstantThrust => setting_n,
+            PropulsionModel::ConstantPower => {
+                let t = setting_n * self.reference_airspeed_mps / axial_airspeed_mps.max(crate::aero::MIN_AIRSPEED_MPS);
+                self.thrust_n.clamp(t)
+            }
+        }
+    }
+
+    /// The setting (N) that gives thrust `thrust_n` (N, inside the thrust range) at axial airspeed
+    /// `axial_airspeed_mps` (m/s): the inverse of [`Propulsion::thrust`].
+    pub fn setting_for(&self, thrust_n: f64, axial_airspeed_mps: f64) -> f64 {
+        match self.model {
+            PropulsionModel::ConstantThrust => thrust_n,
+            PropulsionModel::ConstantPower => thrust_n * axial_airspeed_mps.max(crate::aero::MIN_AIRSPEED_MPS) / self.reference_airspeed_mps,
+        }
+    }
+}
+
+/// Control-surface deflection limits (rad) and thrust-setting limits (N).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ControlLimits {
     /// Aileron (rad, + = right wing down).
@@ -220,12 +264,12 @@ impl Airframe {
     /// Read and parse an airframe file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Airframe, AircraftError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| AircraftError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = file::read_text(path).map_err(|e| AircraftError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Self::parse(&text, &path.display().to_string())
     }
 
     fn parse(text: &str, origin: &str) -> Result<Airframe, AircraftError> {
-        let raw: raw::File = toml::from_str(text).map_err(|e| AircraftError::Parse { origin: origin.to_string(), message: e.to_string() })?;
+        let raw: file::raw::File = toml::from_str(text).map_err(|e| AircraftError::Parse { origin: origin.to_string(), message: e.to_string() })?;
         raw.into_si()
     }
 
@@ -269,6 +313,13 @@ impl Airframe {
             return Err(AircraftError::InvalidValue { field: "reference.altitude".into(), value: self.reference.altitude_m, reason: "must be finite".into() });
         }
         pos("reference.airspeed", self.reference.airspeed_mps)?;
+        if !(self.propulsion.reference_airspeed_mps.is_finite() && self.propulsion.reference_airspeed_mps >= crate::aero::MIN_AIRSPEED_MPS) {
+            return Err(AircraftError::InvalidValue {
+                field: "propulsion.reference_airspeed".into(),
+                value: self.propulsion.reference_airspeed_mps,
+                reason: format!("must be finite and >= {} m/s", crate::aero::MIN_AIRSPEED_MPS),
+            });
+        }
         if !self.propulsion.torque_coefficient_m.is_finite() {
             return Err(AircraftError::InvalidValue {
                 field: "propulsion.torque_coefficient".into(),
@@ -353,318 +404,6 @@ impl Airframe {
             }
         }
         Ok(())
-    }
-}
-
-/// Physical dimension of a quantity, with its accepted units and SI factors.
-#[derive(Clone, Copy)]
-enum Dim {
-    Length,
-    Area,
-    Mass,
-    Inertia,
-    Angle,
-    Force,
-    Speed,
-}
-
-impl Dim {
-    fn units(self) -> &'static [(&'static str, f64)] {
-        match self {
-            Dim::Length => &[("m", 1.0), ("ft", 0.3048), ("in", 0.0254)],
-            Dim::Area => &[("m2", 1.0), ("m^2", 1.0), ("ft2", 0.092_903_04), ("ft^2", 0.092_903_04)],
-            Dim::Mass => &[("kg", 1.0), ("slug", 14.593_902_937_206_364), ("lb", 0.453_592_37)],
-            Dim::Inertia => &[("kg*m2", 1.0), ("kg*m^2", 1.0), ("slug*ft2", 1.355_817_948_331_400_4), ("slug*ft^2", 1.355_817_948_331_400_4)],
-            Dim::Angle => &[("rad", 1.0), ("deg", std::f64::consts::PI / 180.0)],
-            Dim::Force => &[("N", 1.0), ("lbf", 4.448_221_615_260_5)],
-            Dim::Speed => &[("m/s", 1.0), ("ft/s", 0.3048), ("kt", 1852.0 / 3600.0)],
-        }
-    }
-    fn expected(self) -> String {
-        self.units().iter().map(|(u, _)| *u).collect::<Vec<_>>().join(", ")
-    }
-    fn factor(self, field: &str, unit: Option<&str>) -> Result<f64, AircraftError> {
-        let unit = unit.ok_or_else(|| AircraftError::MissingUnit { field: field.into(), expected: self.expected() })?;
-        self.units().iter().find(|(u, _)| *u == unit.trim()).map(|(_, f)| *f).ok_or_else(|| AircraftError::BadUnit {
-            field: field.into(),
-            unit: unit.into(),
-            expected: self.expected(),
-        })
-    }
-}
-
-fn derivative_factor(field: &str, unit: Option<&str>) -> Result<f64, AircraftError> {
-    let expected = "1/rad, 1/deg";
-    match unit.map(str::trim) {
-        None => Err(AircraftError::MissingUnit { field: field.into(), expected: expected.into() }),
-        Some("1/rad") => Ok(1.0),
-        Some("1/deg") => Ok(180.0 / std::f64::consts::PI),
-        Some(u) => Err(AircraftError::BadUnit { field: field.into(), unit: u.into(), expected: expected.into() }),
-    }
-}
-
-/// The file schema, as written (units not yet applied).
-mod raw {
-    use super::*;
-
-    /// `{ value, unit }`, or a bare number (which is then a missing unit). Kept as a TOML value
-    /// so that every error can name the field.
-    #[derive(Deserialize)]
-    #[serde(transparent)]
-    pub(super) struct Quantity(toml::Value);
-
-    fn number(field: &str, v: &toml::Value) -> Result<f64, AircraftError> {
-        match v {
-            toml::Value::Float(x) => Ok(*x),
-            toml::Value::Integer(i) => Ok(*i as f64),
-            other => {
-                Err(AircraftError::InvalidValue { field: field.into(), value: f64::NAN, reason: format!("expected a number, found {}", other.type_str()) })
-            }
-        }
-    }
-
-    impl Quantity {
-        pub(super) fn si(&self, field: &str, dim: Dim) -> Result<f64, AircraftError> {
-            let (value, unit) = match &self.0 {
-                toml::Value::Table(t) => {
-                    if let Some(k) = t.keys().find(|k| *k != "value" && *k != "unit") {
-                        return Err(AircraftError::Parse { origin: field.into(), message: format!("unknown field `{k}`, expected `value` or `unit`") });
-                    }
-                    let value = t.get("value").ok_or_else(|| AircraftError::Parse { origin: field.into(), message: "missing field `value`".into() })?;
-                    let unit = match t.get("unit") {
-                        None => None,
-                        Some(toml::Value::String(u)) => Some(u.as_str()),
-                        Some(other) => return Err(AircraftError::BadUnit { field: field.into(), unit: other.to_string(), expected: dim.expected() }),
-                    };
-                    (number(field, value)?, unit)
-                }
-                other => (number(field, other)?, None),
-            };
-            let v = value * dim.factor(field, unit)?;
-            if !v.is_finite() {
-                return Err(AircraftError::InvalidValue { field: field.into(), value: v, reason: "must be finite".into() });
-            }
-            Ok(v)
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    pub(super) struct Range {
-        min: f64,
-        max: f64,
-        unit: Option<String>,
-    }
-
-    impl Range {
-        pub(super) fn si(&self, field: &str, dim: Dim) -> Result<Limits, AircraftError> {
-            let f = dim.factor(field, self.unit.as_deref())?;
-            Ok(Limits { min: self.min * f, max: self.max * f })
-        }
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    pub(super) struct File {
-        name: String,
-        reference: Reference,
-        geometry: GeometryRaw,
-        mass: MassRaw,
-        aero: AeroRaw,
-        propulsion: PropulsionRaw,
-        limits: LimitsRaw,
-        hinge: HingeRaw,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct Reference {
-        altitude: Quantity,
-        airspeed: Quantity,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct GeometryRaw {
-        wing_area: Quantity,
-        span: Quantity,
-        chord: Quantity,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct MassRaw {
-        mass: Quantity,
-        ixx: Quantity,
-        iyy: Quantity,
-        izz: Quantity,
-        ixz: Quantity,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct AeroRaw {
-        derivative_unit: Option<String>,
-        alpha_trim_range: Range,
-        drag_model: DragModel,
-        cd0: f64,
-        k_induced: f64,
-        cd_alpha: f64,
-        cd_de: f64,
-        cl0: f64,
-        cl_alpha: f64,
-        cl_alpha_dot: f64,
-        cl_q: f64,
-        cl_de: f64,
-        cm0: f64,
-        cm_alpha: f64,
-        cm_alpha_dot: f64,
-        cm_q: f64,
-        cm_de: f64,
-        cy_beta: f64,
-        cy_p: f64,
-        cy_r: f64,
-        cy_da: f64,
-        cy_dr: f64,
-        cl_beta: f64,
-        cl_p: f64,
-        cl_r: f64,
-        cl_da: f64,
-        cl_dr: f64,
-        cn_beta: f64,
-        cn_p: f64,
-        cn_r: f64,
-        cn_da: f64,
-        cn_dr: f64,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct PropulsionRaw {
-        thrust_range: Range,
-        torque_coefficient: Quantity,
-        torque_sign: f64,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct LimitsRaw {
-        elevator: Range,
-        aileron: Range,
-        rudder: Range,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct HingeRaw {
-        derivative_unit: Option<String>,
-        elevator: SurfaceRaw,
-        aileron: SurfaceRaw,
-    }
-
-    #[derive(Deserialize)]
-    #[serde(deny_unknown_fields)]
-    struct SurfaceRaw {
-        ch0: f64,
-        ch_alpha: f64,
-        ch_delta: f64,
-        area: Quantity,
-        chord: Quantity,
-        arm: Quantity,
-        dynamic_pressure_ratio: f64,
-        downwash_gradient: f64,
-    }
-
-    impl SurfaceRaw {
-        fn si(&self, name: &str, per: f64) -> Result<SurfaceHinge, AircraftError> {
-            Ok(SurfaceHinge {
-                ch0: self.ch0,
-                ch_alpha: self.ch_alpha * per,
-                ch_delta: self.ch_delta * per,
-                area_m2: self.area.si(&format!("hinge.{name}.area"), Dim::Area)?,
-                chord_m: self.chord.si(&format!("hinge.{name}.chord"), Dim::Length)?,
-                arm_m: self.arm.si(&format!("hinge.{name}.arm"), Dim::Length)?,
-                dynamic_pressure_ratio: self.dynamic_pressure_ratio,
-                downwash_gradient: self.downwash_gradient,
-            })
-        }
-    }
-
-    impl File {
-        pub(super) fn into_si(self) -> Result<Airframe, AircraftError> {
-            let per = derivative_factor("aero.derivative_unit", self.aero.derivative_unit.as_deref())?;
-            let c = &self.aero;
-            let aero = AeroCoefficients {
-                drag_model: c.drag_model,
-                cd0: c.cd0,
-                k_induced: c.k_induced,
-                cd_alpha: c.cd_alpha * per,
-                cd_de: c.cd_de * per,
-                cl0: c.cl0,
-                cl_alpha: c.cl_alpha * per,
-                cl_alpha_dot: c.cl_alpha_dot * per,
-                cl_q: c.cl_q * per,
-                cl_de: c.cl_de * per,
-                cm0: c.cm0,
-                cm_alpha: c.cm_alpha * per,
-                cm_alpha_dot: c.cm_alpha_dot * per,
-                cm_q: c.cm_q * per,
-                cm_de: c.cm_de * per,
-                cy_beta: c.cy_beta * per,
-                cy_p: c.cy_p * per,
-                cy_r: c.cy_r * per,
-                cy_da: c.cy_da * per,
-                cy_dr: c.cy_dr * per,
-                cl_beta: c.cl_beta * per,
-                cl_p: c.cl_p * per,
-                cl_r: c.cl_r * per,
-                cl_da: c.cl_da * per,
-                cl_dr: c.cl_dr * per,
-                cn_beta: c.cn_beta * per,
-                cn_p: c.cn_p * per,
-                cn_r: c.cn_r * per,
-                cn_da: c.cn_da * per,
-                cn_dr: c.cn_dr * per,
-            };
-            let ixx = self.mass.ixx.si("mass.ixx", Dim::Inertia)?;
-            let iyy = self.mass.iyy.si("mass.iyy", Dim::Inertia)?;
-            let izz = self.mass.izz.si("mass.izz", Dim::Inertia)?;
-            let ixz = self.mass.ixz.si("mass.ixz", Dim::Inertia)?;
-            let thrust = self.propulsion.thrust_range.si("propulsion.thrust_range", Dim::Force)?;
-            let hinge_per = derivative_factor("hinge.derivative_unit", self.hinge.derivative_unit.as_deref())?;
-            let airframe = Airframe {
-                name: self.name,
-                reference: ReferenceCondition {
-                    altitude_m: self.reference.altitude.si("reference.altitude", Dim::Length)?,
-                    airspeed_mps: self.reference.airspeed.si("reference.airspeed", Dim::Speed)?,
-                },
-                geometry: Geometry {
-                    wing_area_m2: self.geometry.wing_area.si("geometry.wing_area", Dim::Area)?,
-                    span_m: self.geometry.span.si("geometry.span", Dim::Length)?,
-                    chord_m: self.geometry.chord.si("geometry.chord", Dim::Length)?,
-                },
-                mass: MassProperties {
-                    mass_kg: self.mass.mass.si("mass.mass", Dim::Mass)?,
-                    inertia_kg_m2: Matrix3::new(ixx, 0.0, -ixz, 0.0, iyy, 0.0, -ixz, 0.0, izz),
-                },
-                aero,
-                alpha_trim_range: self.aero.alpha_trim_range.si("aero.alpha_trim_range", Dim::Angle)?,
-                propulsion: Propulsion {
-                    thrust_n: thrust,
-                    torque_coefficient_m: self.propulsion.torque_coefficient.si("propulsion.torque_coefficient", Dim::Length)?,
-                    torque_sign: self.propulsion.torque_sign,
-                },
-                limits: ControlLimits {
-                    aileron: self.limits.aileron.si("limits.aileron", Dim::Angle)?,
-                    elevator: self.limits.elevator.si("limits.elevator", Dim::Angle)?,
-                    rudder: self.limits.rudder.si("limits.rudder", Dim::Angle)?,
-                    thrust,
-                },
-                hinge: HingeData { elevator: self.hinge.elevator.si("elevator", hinge_per)?, aileron: self.hinge.aileron.si("aileron", hinge_per)? },
-            };
-            airframe.validate()?;
-            Ok(airframe)
-        }
     }
 }
 
