@@ -72,7 +72,7 @@ fn fly(scenario: &Scenario, seed: u64, steps: usize, check_steps: usize) -> Resu
     let condition = &scenario.conditions[0];
     let mut sim = CoupledSim::new(scenario, condition)?;
     let params = DrydenParams::with_severity(scenario.trim.altitude_m, TurbulenceSeverity::Moderate, seed)?;
-    sim.cockpit.wind = Wind::Dryden { turbulence: Box::new(DrydenTurbulence::new(params)?), mean_ned: Vector3::zeros() };
+    sim.set_wind(Wind::Dryden { turbulence: Box::new(DrydenTurbulence::new(params)?), mean_ned: Vector3::zeros() });
     let (lo, hi) = sim.human.model().torque_limits();
     let strength = sim.human.params().strength;
     let (tau_min, tau_max) = (lo * strength, hi * strength);

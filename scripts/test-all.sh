@@ -7,11 +7,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-# The Python module is built (once, in release) by maturin below, not by cargo test.
-cargo test --workspace --exclude dhm-py
-
-# The live view's WebSocket server (tokio) is behind the feature `live`.
-cargo test -p dhm --features live --test live
+# The Python module is built (once, in release) by maturin below, not by cargo test. The live
+# view's WebSocket server (tokio) is behind the feature `live`: on here, so that one build serves
+# every test, tests/live.rs among them.
+cargo test --workspace --exclude dhm-py --features dhm/live
 
 # A host that embeds only the human and the coupling builds without the study, figures, MCAP
 # and rapier features (no plotters, no mcap).

@@ -47,3 +47,22 @@ fn the_coupled_step_does_not_allocate() {
         assert!(allocations(|| step_recorded(&mut sim, &mut small, &mut row).unwrap()) > 0);
     }
 }
+
+#[test]
+fn a_wind_set_between_steps_does_not_allocate_in_the_next_step() {
+    use aircraft::{DrydenParams, DrydenTurbulence, TurbulenceSeverity, Wind};
+    let s = Scenario::builtin();
+    let dryden = || {
+        let p = DrydenParams::with_severity(1500.0, TurbulenceSeverity::Moderate, 1).unwrap();
+        Wind::Dryden { turbulence: Box::new(DrydenTurbulence::new(p).unwrap()), mean_ned: nalgebra::Vector3::zeros() }
+    };
+    let step = |sim: &mut CoupledSim| allocations(|| assert!(sim.step().is_ok()));
+    let mut sim = CoupledSim::new(&s, &s.conditions[0]).unwrap();
+    sim.set_wind(dryden());
+    assert_eq!((step(&mut sim), step(&mut sim)), (0, 0), "the steps after set_wind");
+    // Assigned directly, the failed-step snapshot takes its copy of the new wind in the next
+    // step (once; the counter sees it).
+    let mut sim = CoupledSim::new(&s, &s.conditions[0]).unwrap();
+    sim.cockpit.wind = dryden();
+    assert_eq!((step(&mut sim), step(&mut sim)), (1, 0), "the steps after an assignment");
+}

@@ -110,3 +110,22 @@ fn meaningless_scenarios_are_rejected_naming_the_key() {
         assert!(e.contains(key), "{from}: {e}");
     }
 }
+
+#[cfg(unix)]
+#[test]
+fn a_device_named_as_a_data_file_is_refused_not_read_forever() {
+    // /dev/zero never ends and a FIFO blocks: every file a scenario names is read only if it is
+    // a regular file (dhm_core::files::read_text), so these return at once with the key.
+    let text = dhm::scenario::PAPER_TOML
+        .replace("[cockpit]\nfile = \"builtin\"", "[cockpit]\nfile = \"/dev/zero\"")
+        .replace("[airframe]\nfile = \"builtin\"", "[airframe]\nfile = \"/dev/zero\"");
+    let s = Scenario::from_toml_str(&text).expect("parse");
+    let e = s.load_cockpit().expect_err("device").to_string();
+    assert!(e.contains("cockpit.file") && e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    let e = s.load_airframe().expect_err("device").to_string();
+    assert!(e.contains("airframe.file") && e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    let e = Scenario::from_file("/dev/zero").expect_err("device").to_string();
+    assert!(e.contains("/dev/zero") && e.contains("not a regular file"), "{e}");
+    let e = dhm::core::urdf::from_urdf_file("/dev/zero").map(|_| ()).expect_err("device").to_string();
+    assert!(e.contains("not a regular file"), "{e}");
+}

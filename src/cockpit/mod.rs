@@ -177,7 +177,7 @@ impl CockpitLayout {
     /// Reads and parses a layout file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<CockpitLayout, CockpitError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| CockpitError::Io { path: path.display().to_string(), source })?;
+        let text = dhm_core::files::read_text(path).map_err(|source| CockpitError::Io { path: path.display().to_string(), source })?;
         Self::parse(&text, &path.display().to_string())
     }
 

@@ -449,6 +449,16 @@ impl CoupledSim {
         self.cockpit.controls()
     }
 
+    /// Replaces the wind (e.g. turbulence for the scenario's gust), allocating here what the
+    /// failed-step snapshot needs for it, so that [`CoupledSim::step`] stays free of allocation.
+    /// (Assigning `cockpit.wind` directly works too; the first step after it then allocates once.)
+    pub fn set_wind(&mut self, wind: Wind) {
+        if let Some(sv) = &mut self.saved {
+            sv.wind = wind.clone();
+        }
+        self.cockpit.wind = wind;
+    }
+
     /// Advances the whole system by one step `dt` (module doc). A step that fails (a non-finite
     /// state or input, a diverging integrator, an IK error) leaves the simulation as it was
     /// before it — the aircraft, the stick, the wind, the roll controller, the pilot's state, the

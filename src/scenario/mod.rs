@@ -276,7 +276,7 @@ impl Scenario {
     /// Reads, parses and validates a scenario file.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Scenario, ScenarioError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io { path: path.display().to_string(), source })?;
+        let text = dhm_core::files::read_text(path).map_err(|source| ScenarioError::Io { path: path.display().to_string(), source })?;
         let mut s = Self::parse(&text, &path.display().to_string())?;
         s.base_dir = path.parent().map(Path::to_path_buf);
         Ok(s)

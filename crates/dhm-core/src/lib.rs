@@ -15,6 +15,7 @@ pub mod algo;
 pub mod anthropometry;
 pub mod control;
 pub mod error;
+pub mod files;
 pub mod human;
 pub mod ik;
 pub mod math;

@@ -269,7 +269,7 @@ impl Ctx<'_, '_> {
 /// Reads a URDF file; see [`from_urdf_str`].
 pub fn from_urdf_file(path: impl AsRef<std::path::Path>) -> Result<UrdfImport, UrdfError> {
     let path = path.as_ref();
-    let s = std::fs::read_to_string(path).map_err(|source| UrdfError::Io { path: path.display().to_string(), source })?;
+    let s = crate::files::read_text(path).map_err(|source| UrdfError::Io { path: path.display().to_string(), source })?;
     from_urdf_str(&s)
 }
 
@@ -413,7 +413,11 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
         let rpy = cx.attr_vec3(&w, f, "rpy", Vec3::zeros())?;
         b.add_frame(fname, body, SpatialTransform::new(matrix_from_rpy(&rpy), xyz))?;
     }
-    Ok(UrdfImport { model: b.build()?, warnings })
+    let model = b.build()?;
+    if let Err(e) = model.check_dynamics() {
+        warnings.push(format!("{e}: the model serves kinematics, not forward dynamics"));
+    }
+    Ok(UrdfImport { model, warnings })
 }
 
 fn read_inertial(cx: &Ctx, link: &str, node: roxmltree::Node) -> Result<Inertia, UrdfError> {

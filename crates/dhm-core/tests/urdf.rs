@@ -179,3 +179,30 @@ fn meaningless_urdf_values_are_rejected_naming_the_element() {
         assert!(e.contains(needle), "{what}: {e}");
     }
 }
+
+#[test]
+fn a_joint_that_moves_no_inertia_is_reported_and_fails_the_dynamics_check() {
+    // Kinematic URDFs (no <inertial>) import, for FK and IK; forward dynamics on them would divide
+    // by zero (ABA's pivot S^T I^A S = 0), which the report and Model::check_dynamics say.
+    let urdf = |link_a: &str| {
+        format!(
+            "<robot name=\"t\"><link name=\"base\"/><link name=\"a\">{link_a}</link>\
+             <joint name=\"j\" type=\"revolute\"><parent link=\"base\"/><child link=\"a\"/><axis xyz=\"0 0 1\"/>\
+             <limit lower=\"-1\" upper=\"1\" effort=\"10\" velocity=\"2\"/></joint>\
+             <link name=\"imu\"/><joint name=\"f\" type=\"fixed\"><parent link=\"a\"/><child link=\"imu\"/></joint></robot>"
+        )
+    };
+    let point_mass = |x: f64| format!("<inertial><origin xyz=\"{x} 0 0\"/><mass value=\"3\"/><inertia ixx=\"0\" iyy=\"0\" izz=\"0\"/></inertial>");
+    for (what, link_a) in [("no <inertial>", String::new()), ("a point mass on the axis", point_mass(0.0))] {
+        let imp = from_urdf_str(&urdf(&link_a)).expect("imports for kinematics");
+        let e = imp.model.check_dynamics().expect_err(what).to_string();
+        assert!(e.contains("'j'") && e.contains("moves no inertia"), "{what}: {e}");
+        assert!(imp.warnings.iter().any(|w| w.contains("'j'") && w.contains("not forward dynamics")), "{what}: {:?}", imp.warnings);
+    }
+    // Off the axis the same point mass moves inertia (3 kg × 0.1² m²); a massless link on a fixed
+    // joint (a sensor frame) is fine, and so is the built-in human.
+    let imp = from_urdf_str(&urdf(&point_mass(0.1))).expect("import");
+    imp.model.check_dynamics().expect("point mass off the axis");
+    assert!(imp.warnings.iter().all(|w| !w.contains("moves no inertia")), "{:?}", imp.warnings);
+    HumanModel::builtin_male().expect("human").model.check_dynamics().expect("the built-in human");
+}

@@ -94,6 +94,12 @@ impl Model {
         Ok(Self { inner: imp.model, human: None })
     }
 
+    /// Raises `DataError` naming the first DOF that moves no inertia (forward dynamics, `aba`, is
+    /// then undefined: a URDF link without `<inertial>` on a moving joint); kinematics needs none.
+    fn check_dynamics(&self) -> PyResult<()> {
+        self.inner.check_dynamics().py()
+    }
+
     /// The model as URDF text.
     fn to_urdf(&self) -> String {
         dhm_core::urdf::to_urdf(&self.inner)
@@ -374,6 +380,10 @@ fn aba<'py>(
     );
     let fext = fext_of(m, fext)?;
     let ddq = algo::aba(m, &mut data.inner, &base_or_rest(base), &q, &v, &tau, fext.as_deref()).py()?;
+    if ddq.iter().any(|x| !x.is_finite()) {
+        let why = m.check_dynamics().err().map_or_else(String::new, |e| format!(": {e}"));
+        return Err(error(Kind::NonFinite, format!("aba: non-finite joint accelerations{why}")));
+    }
     Ok(array1(py, ddq.as_slice()))
 }
 

@@ -77,6 +77,23 @@ def test_a_smaller_subject_is_lighter_and_shorter() -> None:
     assert dhm.frame_pose(small, d, "vertex")[2, 3] < dhm.frame_pose(big, db, "vertex")[2, 3]
 
 
+def test_a_kinematic_urdf_serves_kinematics_but_aba_raises(human_model: dhm.Model) -> None:
+    xml = (
+        '<robot name="k"><link name="base"/><link name="a"/>'
+        '<joint name="j" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>'
+        '<limit lower="-1" upper="1" effort="10" velocity="2"/></joint></robot>'
+    )
+    m = dhm.Model.from_urdf(xml)
+    d = m.create_data()
+    z = np.zeros(m.nv)
+    assert np.all(np.isfinite(dhm.rnea(m, d, z, z, z)))
+    with pytest.raises(DataError, match="'j'.*moves no inertia"):
+        m.check_dynamics()
+    with pytest.raises(NonFiniteError, match="aba: non-finite joint accelerations.*'j'"):
+        dhm.aba(m, d, z, z, z)
+    human_model.check_dynamics()
+
+
 def test_bad_input_raises_the_documented_errors(human_model: dhm.Model) -> None:
     m = human_model
     d = m.create_data()

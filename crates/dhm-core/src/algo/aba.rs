@@ -14,7 +14,8 @@ use crate::model::{BaseMotion, Data, Model};
 use crate::spatial::{transform_articulated_to_parent, Force, Motion};
 
 /// Joint accelerations under torques `tau` at `(q, v)`, given the base motion and external
-/// wrenches (`fext[i]` on body i, body frame, about its origin).
+/// wrenches (`fext[i]` on body i, body frame, about its origin). Needs a model whose every DOF
+/// moves inertia ([`Model::check_dynamics`]); otherwise the accelerations are not finite.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, tau: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
     check_q(model, q)?;
     check_v(model, "v", v)?;

@@ -282,7 +282,7 @@ impl BodyData {
     /// Reads, parses and validates a body data file.
     pub fn from_file(path: impl AsRef<std::path::Path>) -> Result<Self, ModelError> {
         let path = path.as_ref();
-        let s = std::fs::read_to_string(path).map_err(|source| ModelError::Io { path: path.display().to_string(), source })?;
+        let s = crate::files::read_text(path).map_err(|source| ModelError::Io { path: path.display().to_string(), source })?;
         Self::from_toml_str(&s).map_err(|e| match e {
             ModelError::Toml(t) => ModelError::Invalid { what: format!("body data file '{}'", path.display()), why: t.to_string() },
             other => other,

@@ -249,6 +249,25 @@ impl Model {
             crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).tau_max)),
         )
     }
+    /// Whether forward dynamics is defined: every DOF moves inertia, i.e. its mass-matrix diagonal
+    /// at the neutral pose is positive (above 1e-12 of the largest). A joint whose subtree has no
+    /// mass or rotational inertia about its axis (a URDF link without `<inertial>`, a point mass
+    /// on the axis) gives ABA a zero pivot: [`crate::algo::aba()`] would return non-finite
+    /// accelerations. Kinematics (FK, Jacobians, IK) needs no inertia. Built-in human models pass.
+    pub fn check_dynamics(&self) -> Result<(), crate::error::ModelError> {
+        let mut data = crate::model::Data::new(self);
+        let invalid = |what: String, why: String| crate::error::ModelError::Invalid { what, why };
+        let m = crate::algo::crba(self, &mut data, &self.neutral()).map_err(|e| invalid("the mass matrix".into(), e.to_string()))?;
+        let largest = m.diagonal().iter().fold(0.0f64, |a, d| a.max(d.abs()));
+        match self.dof_names().zip(m.diagonal().iter()).find(|(_, d)| d.is_nan() || **d <= 1e-12 * largest) {
+            Some((dof, d)) => Err(invalid(
+                format!("joint DOF '{dof}'"),
+                format!("moves no inertia (mass-matrix diagonal {d:e} kg m² at the neutral pose), so forward dynamics divides by zero"),
+            )),
+            None => Ok(()),
+        }
+    }
+
     /// The neutral configuration: zero, clamped into the position limits.
     pub fn neutral(&self) -> crate::math::DVec {
         let n = self.nv();

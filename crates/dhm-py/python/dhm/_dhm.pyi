@@ -50,6 +50,9 @@ class Model:
     @staticmethod
     def from_urdf(xml: str) -> Model:
         """A model from URDF text (revolute and fixed joints)."""
+    def check_dynamics(self) -> None:
+        """Raises `DataError` naming the first DOF that moves no inertia (then `aba` is undefined:
+        a URDF link without `<inertial>` on a moving joint); kinematics needs none."""
     def to_urdf(self) -> str:
         """The model as URDF text."""
     def create_data(self) -> Data:
@@ -547,7 +550,7 @@ class AircraftState:
 
 @final
 class Controls:
-    """The pilot's inputs: surface angles [rad] and thrust [N]."""
+    """The pilot's inputs: surface angles [rad] and thrust setting [N]."""
 
     aileron: float
     """Aileron angle δa [rad]; + = right wing down."""
@@ -556,7 +559,8 @@ class Controls:
     rudder: float
     """Rudder angle δr [rad]; + = trailing edge left."""
     thrust: float
-    """Thrust T [N] along body +x."""
+    """Thrust setting [N]: the thrust at the propulsion's reference airspeed (constant power,
+    the default: T·u = setting·V_ref), or the thrust itself (`model = "constant_thrust"`)."""
     def __new__(cls, aileron: float = 0.0, elevator: float = 0.0, rudder: float = 0.0, thrust: float = 0.0) -> Controls: ...
     def to_array(self) -> NDArray[np.float64]:
         """`[aileron, elevator, rudder, thrust]`, shape (4,)."""
@@ -623,7 +627,8 @@ class Trim:
     @property
     def rudder_rad(self) -> float: ...
     @property
-    def thrust_n(self) -> float: ...
+    def thrust_n(self) -> float:
+        """Thrust delivered at the trim [N] (the setting is `controls.thrust`)."""
     @property
     def residuals(self) -> NDArray[np.float64]:
         """Residual accelerations `[u̇, v̇, ẇ]` [m/s²], `[ṗ, q̇, ṙ]` [rad/s²], shape (6,)."""
