@@ -11,12 +11,17 @@
 //!
 //! Prints per condition the summary peaks of both runs and their relative error, the same-joint
 //! check of the peak utilisation, and the worst figure series (largest difference over the run
-//! relative to its peak); see [`dhm::accuracy`].
+//! relative to its peak); see [`dhm::accuracy`]. Then the same comparison of the run with itself
+//! under a gust amplitude changed by a relative 1e-12 (`PERTURBATION`): how far a change at the
+//! level of round-off moves each series, the floor below which no integrator can agree.
 
 use dhm::accuracy::{reference_scenario, Agreement, PEAK_TOLERANCE, SERIES_TOLERANCE};
 use dhm::scenario::Scenario;
 use dhm::study::run_condition;
 use std::process::ExitCode;
+
+/// The relative change of the gust amplitude of the round-off floor's run.
+const PERTURBATION: f64 = 1e-12;
 
 const USAGE: &str = "usage: accuracy [scenario.toml] [--duration S] [--reference-ik-every-step]";
 
@@ -54,6 +59,8 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
         scenario.duration_s = d;
     }
     let reference = reference_scenario(&scenario, ik_every_step);
+    let mut perturbed = scenario.clone();
+    perturbed.gust.amplitude_mps *= 1.0 + PERTURBATION;
     println!(
         "scenario '{}', {} s: run {:?} at dt = {} s, IK every {} step(s); reference RK4 at dt = {} s, IK every {} step(s)",
         scenario.name, scenario.duration_s, scenario.integrator, scenario.step_s, scenario.ik_every_n_steps, reference.step_s, reference.ik_every_n_steps
@@ -65,8 +72,21 @@ fn run() -> Result<bool, Box<dyn std::error::Error>> {
             let s = run_condition(&scenario, cond, 0, &mut |_, _| {});
             (r.join().map_err(|_| "reference run panicked"), s)
         });
-        let a = Agreement::between(&r??, &s?)?;
+        let s = s?;
+        let a = Agreement::between(&r??, &s)?;
         println!("\n{}\n{a}", cond.name);
+        let floor = Agreement::between(&s, &run_condition(&perturbed, cond, 0, &mut |_, _| {})?)?;
+        if let (Some(w), Some(f)) = (floor.worst_series(), floor.worst_figure_series()) {
+            println!(
+                "  round-off floor (the run against itself with A x (1 + {PERTURBATION:e})): summary series {} {:.3} % at {:.3} s; figure series {} {:.3} % at {:.3} s",
+                w.name,
+                100.0 * w.relative_error(),
+                w.at_s,
+                f.name,
+                100.0 * f.relative_error(),
+                f.at_s
+            );
+        }
         let ok = a.within(PEAK_TOLERANCE, SERIES_TOLERANCE);
         all_within &= ok;
     }

@@ -56,6 +56,52 @@ fn aba_inverts_rnea_with_moving_base_and_external_wrenches() {
 }
 
 #[test]
+fn composite_inertias_give_rnea_with_every_joint_at_rest() {
+    // With q̇ = q̈ = 0 the tree moves rigidly with the base: τ_d = s_dᵀ (I^c a + v ×* I^c v) with
+    // the base's motion in body d's frame. Against RNEA, which shares only the transforms; and the
+    // root's composite is the whole mass at the centre of mass.
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for model in models() {
+        let (mut data, mut data_c) = (model.make_data(), model.make_data());
+        let n = model.nv();
+        for _ in 0..5 {
+            let q = rand_vec(&mut rng, n, 2.0);
+            let base = rand_base(&mut rng);
+            let zeros = DVec::zeros(n);
+            let tau = algo::rnea(&model, &mut data, &base, &q, &zeros, &zeros, None).unwrap().clone();
+            algo::composite_inertias(&model, &mut data_c, &base.world_from_base, &q).unwrap();
+            for d in 0..n {
+                let i = model.dof_body(d).0;
+                let base_from_body = base.world_from_base.inverse() * data_c.world_from_body[i];
+                let (v, a) = (base_from_body.inv_act_motion(&base.velocity), base_from_body.inv_act_motion(&base.acceleration));
+                let ic = &data_c.composite[i];
+                let f = ic.mul_motion(&a) + v.cross_force(&ic.mul_motion(&v));
+                let axis = match model.dof_joint(d).kind {
+                    JointKind::Revolute { axis } => axis,
+                    JointKind::Fixed => unreachable!("a DOF's joint is revolute"),
+                };
+                let t = axis.dot(&f.angular);
+                assert!((t - tau[d]).abs() < 1e-9 * (1.0 + tau.amax()), "{} dof {d}: {t} vs RNEA {}", model.name, tau[d]);
+            }
+            algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
+            for i in 0..model.num_bodies() {
+                let (x, y) = (&data_c.world_from_body[i], &data.world_from_body[i]);
+                let e = (x.rotation - y.rotation).amax().max((x.translation - y.translation).amax());
+                assert!(e < 1e-12, "{} body {i}: poses differ from forward kinematics by {e:e}", model.name);
+            }
+            let (com, m) = algo::center_of_mass(&model, &mut data, &base, &q).unwrap();
+            let root = model.bodies().iter().position(|b| b.parent.is_none()).unwrap();
+            if model.bodies().iter().filter(|b| b.parent.is_none()).count() == 1 {
+                let c = &data_c.composite[root];
+                assert!((c.mass - m).abs() < 1e-12 * m, "{}: root composite mass {} vs {m}", model.name, c.mass);
+                let com_c = data_c.world_from_body[root].transform_point(&c.com);
+                assert!((com_c - com).norm() < 1e-12, "{}: root composite CoM {com_c} vs {com}", model.name);
+            }
+        }
+    }
+}
+
+#[test]
 fn mass_matrix_and_nonlinear_effects_reproduce_rnea() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for model in models() {

@@ -21,20 +21,48 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     check_v(model, "v", v)?;
     check_v(model, "tau", tau)?;
     check_fext(model, fext)?;
-    let bodies = model.bodies();
-    for (i, b) in bodies.iter().enumerate() {
-        let ax = joint_axis(&b.joint.kind);
+    for (i, b) in model.bodies().iter().enumerate() {
         let x = super::kinematics::update_body_pose(data, base, i, b, q);
         let vp = b.parent.map_or(base.velocity, |p| data.v[p.0]);
         let mut vi = x.inv_act_motion(&vp);
-        let mut ci = Motion::zero();
-        if let (Some(d), Some(ax)) = (b.dof, ax) {
-            let sqd = Motion::new(ax * v[d], Vec3::zeros());
-            vi += sqd;
-            ci = vi.cross_motion(&sqd);
+        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+            vi.angular += ax * v[d];
         }
         data.v[i] = vi;
-        data.c[i] = ci;
+    }
+    aba_passes(model, data, base, v, tau, fext);
+    Ok(&data.ddq)
+}
+
+/// [`aba`] on the poses and twists that forward kinematics left in `data`
+/// ([`forward_kinematics_vel`](super::forward_kinematics_vel) or
+/// [`forward_kinematics_acc`](super::forward_kinematics_acc) at the same q, v and base motion):
+/// the same result without recomputing them. For a caller that needs the kinematics anyway
+/// (the human's derivative reads the limb base motions from them before the dynamics).
+pub(crate) fn aba_after_kinematics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    base: &BaseMotion,
+    v: &DVec,
+    tau: &DVec,
+    fext: Option<&[Force]>,
+) -> Result<&'a DVec, DimError> {
+    check_v(model, "v", v)?;
+    check_v(model, "tau", tau)?;
+    check_fext(model, fext)?;
+    aba_passes(model, data, base, v, tau, fext);
+    Ok(&data.ddq)
+}
+
+/// The three passes of ABA from the poses `data.parent_from_body` and twists `data.v`.
+fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: &DVec, fext: Option<&[Force]>) {
+    let bodies = model.bodies();
+    for (i, b) in bodies.iter().enumerate() {
+        let vi = data.v[i];
+        data.c[i] = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(ax)) => vi.cross_motion(&Motion::new(ax * v[d], Vec3::zeros())),
+            _ => Motion::zero(),
+        };
         data.ia[i] = b.inertia.to_matrix();
         let mut pa = vi.cross_force(&b.inertia.mul_motion(&vi));
         if let Some(fe) = fext {
@@ -89,7 +117,6 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
         }
         data.a[i] = ai;
     }
-    Ok(&data.ddq)
 }
 
 /// The wrench the base exerts on the tree, base frame, about the base origin [N·m, N], from the

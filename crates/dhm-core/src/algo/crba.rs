@@ -299,6 +299,48 @@ fn crba_impl<'a>(model: &Model, data: &'a mut Data, q: &DVec, planar: bool) -> R
     Ok(&data.mass_matrix)
 }
 
+/// Composite rigid-body inertias at `q`: `data.composite[i]` is the inertia of body i's subtree
+/// (body i and everything it carries), in body i's frame: CRBA's backward pass without the mass
+/// matrix. Also fills `data.parent_from_body` and `data.world_from_body`, the latter from the
+/// base pose `world_from_base`.
+///
+/// With every joint at rest the tree moves as one rigid body with the base, so the torque at a
+/// joint of body i is `sᵢᵀ (I^cᵢ aᵢ + vᵢ ×* I^cᵢ vᵢ)`, with the base's twist and acceleration
+/// expressed in body i's frame: RNEA at q̇ = q̈ = 0 for any base motion, from one O(n) pass at q.
+pub fn composite_inertias(model: &Model, data: &mut Data, world_from_base: &SpatialTransform, q: &DVec) -> Result<(), DimError> {
+    check_q(model, q)?;
+    let bodies = model.bodies();
+    for (i, b) in bodies.iter().enumerate() {
+        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
+            _ => (b.joint.parent_from_joint, JointRotation::General),
+        };
+        data.parent_from_body[i] = x;
+        data.world_from_body[i] = match b.parent {
+            Some(p) => data.world_from_body[p.0] * x,
+            None => *world_from_base * x,
+        };
+        data.crb_rotation[i] = form;
+        data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
+    }
+    for i in (0..bodies.len()).rev() {
+        if let Some(p) = bodies[i].parent {
+            let (ic, x) = (data.crb_inertia[i], &data.parent_from_body[i]);
+            let icp = &mut data.crb_inertia[p.0];
+            match data.crb_rotation[i] {
+                JointRotation::AboutX => ic.add_transformed_about::<0>(x, icp),
+                JointRotation::AboutY => ic.add_transformed_about::<1>(x, icp),
+                JointRotation::AboutZ => ic.add_transformed_about::<2>(x, icp),
+                JointRotation::General => ic.add_transformed_to(x, icp),
+            }
+        }
+    }
+    for (c, ic) in data.composite.iter_mut().zip(&data.crb_inertia) {
+        *c = ic.to_inertia();
+    }
+    Ok(())
+}
+
 /// Nonlinear effects `b` (RNEA at q̈ = 0) into `data.nle`: `b = C q̇ + g`, minus `Jᵀ fext` when
 /// external wrenches are given, so that `M q̈ + b = τ` always holds.
 pub fn nonlinear_effects<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {

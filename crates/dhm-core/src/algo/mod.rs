@@ -19,7 +19,7 @@ pub mod kinematics;
 pub mod rnea;
 
 pub use aba::{aba, base_wrench};
-pub use crba::{crba, nonlinear_effects};
+pub use crba::{composite_inertias, crba, nonlinear_effects};
 pub use energy::{center_of_mass, kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, ReferenceFrame};
 pub use kinematics::{forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration, frame_velocity, update_frame_placements};

@@ -14,7 +14,6 @@ use crate::spatial::Force;
 /// Joint torques that produce accelerations `a` at `(q, v)`, given the base motion and external
 /// wrenches (`fext[i]` on body i, body frame, about its origin; `None` for none).
 pub fn rnea<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
-    check_v(model, "a", a)?;
     rnea_impl(model, data, base, q, v, Some(a), fext)
 }
 
@@ -28,11 +27,21 @@ pub(crate) fn rnea_impl<'a>(
     a: Option<&DVec>,
     fext: Option<&[Force]>,
 ) -> Result<&'a DVec, DimError> {
+    check_fext(model, fext)?;
+    rnea_forward(model, data, base, q, v, a)?;
+    Ok(rnea_backward(model, data, fext))
+}
+
+/// The forward pass of RNEA: poses, twists, accelerations and the bodies' inertial forces
+/// `data.f` without external wrenches. A caller that needs the poses to express the external
+/// wrenches (in body frames) reads them from `data` before [`rnea_backward`].
+pub(crate) fn rnea_forward(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: Option<&DVec>) -> Result<(), DimError> {
     check_q(model, q)?;
     check_v(model, "v", v)?;
-    check_fext(model, fext)?;
-    let bodies = model.bodies();
-    for (i, b) in bodies.iter().enumerate() {
+    if let Some(a) = a {
+        check_v(model, "a", a)?;
+    }
+    for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
         let x = super::kinematics::update_body_pose(data, base, i, b, q);
         let (vp, ap) = match b.parent {
@@ -52,12 +61,20 @@ pub(crate) fn rnea_impl<'a>(
         data.v[i] = vi;
         data.a[i] = ai;
         let inertia = &b.inertia;
-        let mut fi = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
-        if let Some(fe) = fext {
-            fi -= fe[i];
-        }
-        data.f[i] = fi;
+        data.f[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
     }
+    Ok(())
+}
+
+/// The backward pass of RNEA after [`rnea_forward`]: subtracts the external wrenches (one per
+/// body, checked by the caller), then `τᵢ = sᵢᵀ fᵢ`, `f_λ += x fᵢ`.
+pub(crate) fn rnea_backward<'a>(model: &Model, data: &'a mut Data, fext: Option<&[Force]>) -> &'a DVec {
+    if let Some(fe) = fext {
+        for (f, e) in data.f.iter_mut().zip(fe) {
+            *f -= *e;
+        }
+    }
+    let bodies = model.bodies();
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
         let fi = data.f[i];
@@ -69,5 +86,5 @@ pub(crate) fn rnea_impl<'a>(
             data.f[p.0] += fp;
         }
     }
-    Ok(&data.tau)
+    &data.tau
 }

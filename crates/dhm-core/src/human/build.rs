@@ -11,7 +11,7 @@ use crate::algo;
 use crate::anthropometry::{BodyData, HumanModel, Subject};
 use crate::control::{ControlParams, LimbGains};
 use crate::ik::{IkSettings, LimbIk, TorsoPrism};
-use crate::math::{DVec, Vec3, Vec7};
+use crate::math::{DVec, Real, Vec3, Vec7};
 use crate::model::BaseMotion;
 use crate::spatial::Force;
 
@@ -83,8 +83,12 @@ impl Human {
         let passive_d = DVec::from_fn(nv, |d, _| 2.0 * (passive_k[d] * m_full[(d, d)].max(params.min_inertia_kg_m2)).sqrt());
         let nb = model.num_bodies();
         let kin = model.make_data();
+        let data_ref = model.make_data();
         let mut h = Self {
             data,
+            data_ref,
+            // Not a posture: the first derivative computes the composite inertias.
+            ref_inertia_q: DVec::from_element(nv, Real::NAN),
             kin,
             limbs,
             posture_dofs,

@@ -85,16 +85,29 @@ impl Human {
             acceleration: Motion::new(Vec3::new(y[6], y[7], y[8]), Vec3::new(y[9], y[10], y[11])),
             ..inp.seat
         };
-        let g_ff = algo::rnea(model, &mut self.data, &seat_f, &self.q_ref_full, &self.zeros, &self.zeros, None).map_err(dim)?;
+        // The feed-forward is RNEA at the reference posture with every joint at rest: the body
+        // moves rigidly with the filtered seat, so each joint's torque comes from the composite
+        // inertia of what it carries (`algo::composite_inertias`), computed once per reference
+        // posture instead of a whole-body RNEA per stage.
+        if self.ref_inertia_q != self.q_ref_full {
+            algo::composite_inertias(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full).map_err(dim)?;
+            self.ref_inertia_q.copy_from(&self.q_ref_full);
+        }
         for (k, &d) in self.posture_dofs.iter().enumerate() {
+            let i = model.dof_body(d).0;
+            let seat_from_body = &self.data_ref.world_from_body[i];
+            let (vi, ai) = (seat_from_body.inv_act_motion(&seat_f.velocity), seat_from_body.inv_act_motion(&seat_f.acceleration));
+            let ic = &self.data_ref.composite[i];
+            let f = ic.mul_motion(&ai) + vi.cross_force(&ic.mul_motion(&vi));
+            let g_ff = algo::joint_axis(&model.dof_joint(d).kind).map_or(0.0, |a| a.dot(&f.angular));
             let e = self.q_ref_full[d] - q[d];
             let ed = -v[d];
             let pd = self.posture_k[k] * e + self.posture_d[k] * ed;
-            let raw = g_ff[d] + pd;
+            let raw = g_ff + pd;
             let (t, util) = limit_torque(raw, self.tau_lo[d], self.tau_hi[d]);
             self.tau[d] = t;
             if capture {
-                self.out.tau_ff[d] = g_ff[d];
+                self.out.tau_ff[d] = g_ff;
                 self.out.tau_pd[d] = pd;
                 self.out.tau_apd[d] = 0.0;
                 self.out.utilisation[d] = util;
@@ -115,7 +128,8 @@ impl Human {
                 self.out.tau_passive[d] = passive;
             }
         }
-        let ddq = algo::aba(model, &mut self.data, &inp.seat, q, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
+        // ABA on the stage's kinematics, computed above at the same (q, v) and seat motion.
+        let ddq = algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
         xd.rows_mut(nv, nv).copy_from(ddq);
         if capture {
             let out = &mut self.out;

@@ -198,8 +198,11 @@ impl LimbCtl {
             self.v7[j] = qdref[j];
             self.a7[j] = qddref[j];
         }
-        algo::forward_kinematics(&self.sub.model, &mut self.sub_data, &BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f }, &self.q7)
-            .map_err(dim)?;
+        // The forward pass first: the tip's reference pose, which expresses the filtered tip
+        // wrench on the tip body, comes from its poses (limb base at identity; RNEA's torques
+        // do not depend on the base's pose, only on its motion).
+        let base_at_identity = BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f };
+        algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
         let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
         let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
         let w_about_base = SpatialTransform::from_translation(tip_ref).act_force(&w_f);
@@ -207,7 +210,7 @@ impl LimbCtl {
             *f = Force::zero();
         }
         self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
-        let tau_i = algo::rnea(&self.sub.model, &mut self.sub_data, &base_f, &self.q7, &self.v7, &self.a7, Some(&self.fext)).map_err(dim)?;
+        let tau_i = algo::rnea::rnea_backward(&self.sub.model, &mut self.sub_data, Some(&self.fext));
         let tau_i = Vec7::from_fn(|j, _| tau_i[j]);
         // PD and adaptive PD.
         let e = qref - qm;

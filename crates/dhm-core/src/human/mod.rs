@@ -140,8 +140,12 @@ pub struct HumanState {
 /// A human with IK and motor control for every limb. See the module doc.
 pub struct Human {
     hm: HumanModel,
-    /// Workspace of the derivative.
+    /// Workspace of the derivative: the kinematics at the stage's (q, v), then its dynamics.
     data: Data,
+    /// The composite inertias at the reference posture for the torso's feed-forward, kept apart
+    /// from `data`, and the posture they are for.
+    data_ref: Data,
+    ref_inertia_q: DVec,
     /// Forward kinematics (poses, twists relative to the seat) at the current state, for the
     /// read access.
     kin: Data,
