@@ -21,13 +21,13 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
     })
 }
 
-/// What the default run misses the 2 % series bar by (issue 13, open): the right arm's IK
-/// solution changes course near t = 1.09 s (a kink in every arm joint's q_ref, with no joint
-/// near a limit and the forearm at the torso prism's margin), 8 ms earlier in
-/// the run than in the reference, and the shoulder-rotation utilisation is 2.3 % of its peak off
-/// there (1.9 % with constant thrust, before issue 15's propeller; 3.0 % at dt = 0.5 ms with the
-/// IK at the same 1 kHz, so a smaller step does not close it). Every other series, and the
-/// peaks, hold the bar.
+/// What the shoulder-rotation utilisation series may miss the 2 % bar by (issue 13, open): near
+/// t = 1.09 s the right arm's trajectory amplifies any difference by about 1000 in 20 ms, so
+/// that the run against itself with the gust amplitude changed by 1e-12 already differs by up to
+/// 1.9 % of that series' peak there (README "Speed and accuracy", `examples/accuracy.rs`'s
+/// round-off floor). Measured against the reference: RS_Tr0.1 1.57 %, FS_Tr0.2 2.13 % (2.33 %
+/// and 1.78 % before the round-off-level changes of the composite-inertia feed-forward). Every
+/// other series, and the peaks, hold the bar.
 const IK_EVENT_SERIES_TOLERANCE: f64 = 0.025;
 
 #[test]
