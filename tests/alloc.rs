@@ -1,6 +1,7 @@
 //! No heap allocation in a step: a counting global allocator around the pilot study's coupled
 //! step (human, IK, grip, stick, aircraft) and the recorded step the study's runner takes, for
-//! each integrator. Its own test binary, so that the allocator (stats_alloc) counts only this.
+//! each integrator. Its own test binary, so that the allocator (stats_alloc) counts only these
+//! tests, and they run one at a time.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm::core::Integrator;
@@ -14,6 +15,10 @@ use std::alloc::System;
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 
+/// The allocator counts every thread's allocations, and the test harness runs this binary's
+/// tests in parallel: each test holds this lock, so that no other test allocates while it counts.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 /// Allocations (and reallocations) made by `f`.
 fn allocations(f: impl FnOnce()) -> usize {
     let region = Region::new(GLOBAL);
@@ -24,6 +29,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 
 #[test]
 fn the_coupled_step_does_not_allocate() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     for integrator in [Integrator::Heun, Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
         let mut s = Scenario::builtin();
         s.integrator = integrator;
@@ -50,6 +56,7 @@ fn the_coupled_step_does_not_allocate() {
 
 #[test]
 fn a_wind_set_between_steps_does_not_allocate_in_the_next_step() {
+    let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
     use aircraft::{DrydenParams, DrydenTurbulence, TurbulenceSeverity, Wind};
     let s = Scenario::builtin();
     let dryden = || {
