@@ -160,3 +160,23 @@ fn an_unknown_propulsion_model_is_refused_naming_the_key_and_the_accepted_values
     let text = replace("model = \"constant_power\"", "model = \"constant_thrust\"");
     assert_eq!(Airframe::from_toml_str(&text).expect("constant thrust").propulsion.model, aircraft::PropulsionModel::ConstantThrust);
 }
+
+#[test]
+fn a_path_that_is_not_a_regular_file_is_refused_before_it_is_read() {
+    // `/dev/zero` never ends and a directory has no text: both are refused at once, naming the
+    // path, as dhm_core::files::read_text refuses them for the other data files.
+    let dir = std::env::temp_dir();
+    let mut paths = vec![dir.clone()];
+    if cfg!(unix) {
+        paths.push("/dev/zero".into());
+    }
+    for p in paths {
+        match Airframe::from_file(&p) {
+            Err(AircraftError::Io { path, message }) => {
+                assert_eq!(path, p.display().to_string());
+                assert!(message.contains("not a regular file") || message.to_lowercase().contains("directory"), "{message}");
+            }
+            other => panic!("{}: {other:?}", p.display()),
+        }
+    }
+}

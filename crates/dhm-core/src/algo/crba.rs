@@ -148,6 +148,18 @@ impl OriginInertia {
         let rir = SYM_PQ.map(|(p, q)| if p == K { a[q][K] } else { r[(p, i)] * a[q][i] + r[(p, j)] * a[q][j] });
         self.add_moved(rir, rotate_about::<K>(r, &self.h), &x.translation, out);
     }
+
+    /// Adds this inertia, expressed in the parent's frame, to `out`, given `parent_from_body`
+    /// and the form of its rotation: the products of that form.
+    #[inline]
+    fn add_to_parent(&self, x: &SpatialTransform, form: JointRotation, out: &mut OriginInertia) {
+        match form {
+            JointRotation::AboutX => self.add_transformed_about::<0>(x, out),
+            JointRotation::AboutY => self.add_transformed_about::<1>(x, out),
+            JointRotation::AboutZ => self.add_transformed_about::<2>(x, out),
+            JointRotation::General => self.add_transformed_to(x, out),
+        }
+    }
 }
 
 /// `R v` for R a rotation about coordinate axis K: component K unchanged, the other two from the
@@ -238,15 +250,7 @@ fn crba_impl<'a>(model: &Model, data: &'a mut Data, q: &DVec, planar: bool) -> R
     check_q(model, q)?;
     let bodies = model.bodies();
     let n = model.nv();
-    for (i, b) in bodies.iter().enumerate() {
-        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
-            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
-            _ => (b.joint.parent_from_joint, JointRotation::General),
-        };
-        data.parent_from_body[i] = x;
-        data.crb_rotation[i] = if planar { form } else { JointRotation::General };
-        data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
-    }
+    init_bodies(model, data, q, planar);
     let mm = data.mass_matrix.as_mut_slice();
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
@@ -269,21 +273,13 @@ fn crba_impl<'a>(model: &Model, data: &'a mut Data, q: &DVec, planar: bool) -> R
             let x = &data.parent_from_body[i];
             let cols = if carry { dofs } else { dofs.start..dofs.start };
             let (icp, fs) = (&mut data.crb_inertia[p.0], &mut data.crb_force[cols]);
-            match data.crb_rotation[i] {
-                JointRotation::AboutX => {
-                    ic.add_transformed_about::<0>(x, icp);
-                    act_force_about::<0>(x, fs);
-                }
-                JointRotation::AboutY => {
-                    ic.add_transformed_about::<1>(x, icp);
-                    act_force_about::<1>(x, fs);
-                }
-                JointRotation::AboutZ => {
-                    ic.add_transformed_about::<2>(x, icp);
-                    act_force_about::<2>(x, fs);
-                }
+            let form = data.crb_rotation[i];
+            ic.add_to_parent(x, form, icp);
+            match form {
+                JointRotation::AboutX => act_force_about::<0>(x, fs),
+                JointRotation::AboutY => act_force_about::<1>(x, fs),
+                JointRotation::AboutZ => act_force_about::<2>(x, fs),
                 JointRotation::General => {
-                    ic.add_transformed_to(x, icp);
                     for f in fs {
                         *f = x.act_force(f);
                     }
@@ -309,36 +305,37 @@ fn crba_impl<'a>(model: &Model, data: &'a mut Data, q: &DVec, planar: bool) -> R
 /// expressed in body i's frame: RNEA at q̇ = q̈ = 0 for any base motion, from one O(n) pass at q.
 pub fn composite_inertias(model: &Model, data: &mut Data, world_from_base: &SpatialTransform, q: &DVec) -> Result<(), DimError> {
     check_q(model, q)?;
+    init_bodies(model, data, q, true);
     let bodies = model.bodies();
     for (i, b) in bodies.iter().enumerate() {
-        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
-            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
-            _ => (b.joint.parent_from_joint, JointRotation::General),
-        };
-        data.parent_from_body[i] = x;
-        data.world_from_body[i] = match b.parent {
-            Some(p) => data.world_from_body[p.0] * x,
-            None => *world_from_base * x,
-        };
-        data.crb_rotation[i] = form;
-        data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
+        let parent_pose = b.parent.map_or(*world_from_base, |p| data.world_from_body[p.0]);
+        data.world_from_body[i] = parent_pose * data.parent_from_body[i];
     }
     for i in (0..bodies.len()).rev() {
         if let Some(p) = bodies[i].parent {
-            let (ic, x) = (data.crb_inertia[i], &data.parent_from_body[i]);
-            let icp = &mut data.crb_inertia[p.0];
-            match data.crb_rotation[i] {
-                JointRotation::AboutX => ic.add_transformed_about::<0>(x, icp),
-                JointRotation::AboutY => ic.add_transformed_about::<1>(x, icp),
-                JointRotation::AboutZ => ic.add_transformed_about::<2>(x, icp),
-                JointRotation::General => ic.add_transformed_to(x, icp),
-            }
+            let ic = data.crb_inertia[i];
+            ic.add_to_parent(&data.parent_from_body[i], data.crb_rotation[i], &mut data.crb_inertia[p.0]);
         }
     }
     for (c, ic) in data.composite.iter_mut().zip(&data.crb_inertia) {
         *c = ic.to_inertia();
     }
     Ok(())
+}
+
+/// The first pass of [`crba`] and [`composite_inertias`]: each body's `parent_from_body` at `q`,
+/// the form of its rotation (`planar: false` takes the general 3×3 path for every joint) and its
+/// own inertia as the start of its composite.
+fn init_bodies(model: &Model, data: &mut Data, q: &DVec, planar: bool) {
+    for (i, b) in model.bodies().iter().enumerate() {
+        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
+            _ => (b.joint.parent_from_joint, JointRotation::General),
+        };
+        data.parent_from_body[i] = x;
+        data.crb_rotation[i] = if planar { form } else { JointRotation::General };
+        data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
+    }
 }
 
 /// Nonlinear effects `b` (RNEA at q̈ = 0) into `data.nle`: `b = C q̇ + g`, minus `Jᵀ fext` when
