@@ -204,39 +204,25 @@ pub(crate) enum JointRotation {
     AboutZ,
 }
 
-/// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`, and the form of
-/// its rotation: the same as `kinematics::joint_transform` (`placement · Rot(a, q)`, Rodrigues'
-/// `1 + [a]× sin q + [a]×² (1 − cos q)`) with the same roundings (only the sign of an exact zero
-/// may differ), term by term instead of two 3×3 products, and without the placement's rotation
-/// when it is the identity (as in every joint of the built-in human).
+/// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`
+/// (`kinematics::joint_transform`), and the form of its rotation: planar when the placement has
+/// no rotation and `a` is a coordinate axis.
 #[inline]
 fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
-    let (s, c) = q.sin_cos();
-    let omc = 1.0 - c;
-    let (x, y, z) = (a.x, a.y, a.z);
-    let (xs, ys, zs) = (x * s, y * s, z * s);
-    let (xy, xz, yz) = ((x * y) * omc, (x * z) * omc, (y * z) * omc);
-    let (xx, yy, zz) = (x * x, y * y, z * z);
-    #[rustfmt::skip]
-    let rot = Mat3::new(
-        1.0 - (zz + yy) * omc, xy - zs, ys + xz,
-        zs + xy, 1.0 - (zz + xx) * omc, yz - xs,
-        xz - ys, xs + yz, 1.0 - (yy + xx) * omc,
-    );
+    let x = super::kinematics::joint_transform(placement, Some(a), q);
     // (A non-finite q leaves no exact zeros: the general path spreads its NaN as before.)
-    let (rotation, form) = if placement.rotation == Mat3::identity() && q.is_finite() {
-        // An axis along e_K leaves row and column K of the identity in `rot`.
-        let form = match (x == 0.0, y == 0.0, z == 0.0) {
+    let form = if placement.rotation == Mat3::identity() && q.is_finite() {
+        // An axis along e_K leaves row and column K of the identity in the rotation.
+        match (a.x == 0.0, a.y == 0.0, a.z == 0.0) {
             (false, true, true) => JointRotation::AboutX,
             (true, false, true) => JointRotation::AboutY,
             (true, true, false) => JointRotation::AboutZ,
             _ => JointRotation::General,
-        };
-        (rot, form)
+        }
     } else {
-        (placement.rotation * rot, JointRotation::General)
+        JointRotation::General
     };
-    (SpatialTransform { rotation, translation: placement.translation }, form)
+    (x, form)
 }
 
 /// Fills `data.mass_matrix` (both triangles) at `q` and returns it. Updates
@@ -383,7 +369,7 @@ mod tests {
     }
 
     #[test]
-    fn revolute_transform_is_the_kinematics_joint_transform() {
+    fn revolute_transform_is_the_placement_times_rodrigues_products() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for a in axes(&mut rng) {
             let coordinate_axis = a.iter().filter(|x| **x == 0.0).count() == 2;
@@ -394,7 +380,7 @@ mod tests {
                 for _ in 0..50 {
                     let q = rng.random_range(-4.0..4.0);
                     let (x, form) = revolute_transform(&placement, &a, q);
-                    let x_ref = super::super::kinematics::joint_transform(&placement, Some(&a), q);
+                    let x_ref = SpatialTransform::new(placement.rotation * rotation_about(&a, q), placement.translation);
                     // `==`: equal values (an exact zero of either sign).
                     assert!(x.rotation == x_ref.rotation && x.translation == x_ref.translation, "axis {a:?}, q {q}: {x:?} vs {x_ref:?}");
                     let planar = coordinate_axis && placement.rotation == Mat3::identity();

@@ -6,17 +6,32 @@
 
 use super::{axis_motion, check_q, check_v, joint_axis};
 use crate::error::DimError;
-use crate::math::{DVec, Vec3};
+use crate::math::{DVec, Mat3, Vec3};
 use crate::model::{BaseMotion, Body, Data, FrameId, Model};
-use crate::spatial::{rotation_about, Motion, SpatialTransform};
+use crate::spatial::{Motion, SpatialTransform};
 
-/// Joint transform `parent_from_body` at angle `q`.
+/// Joint transform `parent_from_body` at angle `q`: `placement · Rot(axis, q)`, with Rodrigues'
+/// `1 + [a]× sin q + [a]×² (1 − cos q)` term by term instead of two 3×3 products (the same
+/// roundings as `rotation_about`'s products; only the sign of an exact zero may differ), and
+/// without the placement's rotation when it is the identity (as in every joint of the built-in
+/// human).
 #[inline]
 pub(crate) fn joint_transform(placement: &SpatialTransform, axis: Option<&Vec3>, q: f64) -> SpatialTransform {
-    match axis {
-        Some(a) => SpatialTransform { rotation: placement.rotation * rotation_about(a, q), translation: placement.translation },
-        None => *placement,
-    }
+    let Some(a) = axis else { return *placement };
+    let (s, c) = q.sin_cos();
+    let omc = 1.0 - c;
+    let (x, y, z) = (a.x, a.y, a.z);
+    let (xs, ys, zs) = (x * s, y * s, z * s);
+    let (xy, xz, yz) = ((x * y) * omc, (x * z) * omc, (y * z) * omc);
+    let (xx, yy, zz) = (x * x, y * y, z * z);
+    #[rustfmt::skip]
+    let rot = Mat3::new(
+        1.0 - (zz + yy) * omc, xy - zs, ys + xz,
+        zs + xy, 1.0 - (zz + xx) * omc, yz - xs,
+        xz - ys, xs + yz, 1.0 - (yy + xx) * omc,
+    );
+    let rotation = if placement.rotation == Mat3::identity() { rot } else { placement.rotation * rot };
+    SpatialTransform { rotation, translation: placement.translation }
 }
 
 /// Pose of body `i` (parents first): writes and returns `parent_from_body[i]`, and writes
