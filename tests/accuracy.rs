@@ -1,9 +1,8 @@
 //! The default run (Heun at 1 ms) against a reference run (issue 13): RK4 at a quarter of the
 //! step, the IK at the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's
 //! peaks within 1 %, the same most loaded joint, the summary's series within 2 % of their
-//! peaks; over 5 s (the gust and the recovery) for the reduced-strength condition, the most
-//! sensitive one. One series misses the 2 % at one instant (README "Speed and accuracy"): see
-//! [`IK_EVENT_SERIES_TOLERANCE`].
+//! peaks; over 5 s (the gust and the recovery) for the two conditions closest to the bar. And the
+//! run is well posed: a change of the gust at the level of round-off moves it by as little.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm::accuracy::{reference_scenario, Agreement, PEAK_TOLERANCE, SERIES_TOLERANCE};
@@ -21,26 +20,35 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
     })
 }
 
-/// What the shoulder-rotation utilisation series may miss the 2 % bar by (issue 13, open): near
-/// t = 1.09 s the right arm's trajectory amplifies any difference by about 1000 in 20 ms, so
-/// that the run against itself with the gust amplitude changed by 1e-12 already differs by up to
-/// 1.9 % of that series' peak there (README "Speed and accuracy", `examples/accuracy.rs`'s
-/// round-off floor). Measured against the reference: RS_Tr0.1 1.57 %, FS_Tr0.2 2.13 % (2.33 %
-/// and 1.78 % before the round-off-level changes of the composite-inertia feed-forward). Every
-/// other series, and the peaks, hold the bar.
-const IK_EVENT_SERIES_TOLERANCE: f64 = 0.025;
-
 #[test]
 fn the_default_run_agrees_with_the_reference_run() {
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
-    let a = agreement(&s, "RS_Tr0.1");
-    assert!(a.within(PEAK_TOLERANCE, IK_EVENT_SERIES_TOLERANCE), "{a}");
-    for series in a.series.iter().filter(|x| x.name != "r_shoulder_rot_util_1") {
-        assert!(series.relative_error() <= SERIES_TOLERANCE, "{}: {a}", series.name);
+    // The two closest to the bar (README "Speed and accuracy": worst series 1.10 % and 1.97 %).
+    for condition in ["RS_Tr0.1", "FS_Tr0.2"] {
+        let a = agreement(&s, condition);
+        assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{condition}: {a}");
+        // The comparison sees the gust: the peaks are the study's, not noise.
+        assert!(a.peaks[2].reference > 0.3 && a.peaks[3].reference > 0.2, "{condition}: {a}");
     }
-    // The comparison sees the gust: the peaks are the study's, not noise.
-    assert!(a.peaks[2].reference > 0.3 && a.peaks[3].reference > 0.2, "{a}");
+}
+
+#[test]
+fn a_round_off_change_of_the_gust_moves_the_run_by_as_little() {
+    // The run against itself with the gust amplitude changed by a relative 1e-12: a well-posed
+    // run moves by about as much. With the left hand's rest pose out of the arm's reach (its IK
+    // stalled off the target at every call) it moved by 1.9 % of the shoulder-rotation
+    // utilisation's peak near t = 1.09 s (issue 13).
+    let mut s = Scenario::builtin();
+    s.duration_s = 5.0;
+    let mut twin = s.clone();
+    twin.gust.amplitude_mps *= 1.0 + 1e-12;
+    let cond = s.conditions.iter().find(|c| c.name == "FS_Tr0.2").unwrap();
+    let (a, b) = (run_condition(&s, cond, 0, &mut |_, _| {}).unwrap(), run_condition(&twin, cond, 0, &mut |_, _| {}).unwrap());
+    let floor = Agreement::between(&a, &b).unwrap();
+    for series in floor.series.iter().chain(&floor.figure_series) {
+        assert!(series.relative_error() < 1e-6, "{}: {floor}", series.name);
+    }
 }
 
 #[test]

@@ -606,13 +606,14 @@ fn pose_has_priority_over_a_posture_that_presses_against_a_constraint() {
     // natural posture puts the forearm inside the prism: the posture row then pulls the arm
     // against a binding collision row (or a bound). Warm-started calls, as a pilot tracking a
     // stick, must still end Converged, with the pose within tolerance and the forearm outside
-    // the prism; most end pressed onto the prism's margin, so the posture row did act.
+    // the prism; most end pressed onto the prism's margin, so the posture row did act, and
+    // without an iteration spent undoing a posture move into the row.
     let l = &limbs()[0];
     let torso = TorsoPrism::default_for(dhm_core::Limb::RightArm);
     let s = IkSettings::default();
     let mut ik = solver(l, s.clone(), Some(torso));
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    let (mut cases, mut pressed) = (0, 0);
+    let (mut cases, mut pressed, mut calls, mut iterations) = (0, 0, 0, 0);
     for _ in 0..40000 {
         if cases == 25 {
             break;
@@ -633,6 +634,8 @@ fn pose_has_priority_over_a_posture_that_presses_against_a_constraint() {
             // The hand drifts by up to 1 mm, so that every call iterates (and the posture row acts).
             let drift = Vec3::new(1e-3 * (0.1 * call as Real).sin(), 0.0, 0.0);
             r = ik.solve(&IkTarget { position: target.position + drift, ..target }, None).unwrap();
+            calls += 1;
+            iterations += r.iterations;
             assert_eq!(r.status, IkStatus::Converged, "case {cases}, call {call}: {r:?}");
             assert!(r.position_error <= s.position_tolerance && r.orientation_error <= s.orientation_tolerance);
             assert!(forearm_distance(&mut ik, &r.q, &torso) >= 0.0, "case {cases}: forearm inside the prism");
@@ -642,9 +645,13 @@ fn pose_has_priority_over_a_posture_that_presses_against_a_constraint() {
             pressed += 1;
         }
     }
-    println!("posture blocked by the torso: {cases} targets, {pressed} ended on the prism's margin");
+    let per_call = iterations as Real / calls as Real;
+    println!("posture blocked by the torso: {cases} targets, {pressed} ended on the prism's margin, {per_call:.2} iterations per call");
     assert!(cases >= 10, "only {cases} targets with the natural posture inside the prism");
     assert!(pressed * 2 >= cases, "the posture row pressed the forearm onto the margin in only {pressed}/{cases}");
+    // The posture's move stops where the row binds, so a call does not give up pose for
+    // posture and then close it again (0.78 iterations per call when it did, 0.43 now).
+    assert!(per_call < 0.6, "{per_call:.2} iterations per call: the posture row pulls against the binding row");
 }
 
 #[test]

@@ -35,13 +35,15 @@
 //! range, and keeps Δq = 0 feasible. An iterate with the segment inside the prism is never
 //! returned when a start outside was given.
 //!
-//! **Priority of the pose.** `P` removes the posture row's effect on the pose only while no
-//! collision row or bound (joint limit, trust region) binds. When one does (e.g. a natural arm
-//! posture inside the prism), the weighted problem gives up a little of the pose to the
-//! posture, and the iteration stalls off the target. A call that stalls off a target within the
-//! reach sphere with the posture row on therefore continues without it from the iterate it
-//! reached: the posture progress is kept, and a reachable pose is closed. The pose has
-//! priority, as in the paper, where the posture is the secondary criterion.
+//! **Priority of the pose.** `P` keeps the posture row off the pose to first order, and the
+//! posture's target `P q_guess` is shortened to what the bounds (joint limits, trust region) and
+//! the collision rows admit: `α P q_guess` with the largest `α ≤ 1` that satisfies them in the
+//! linearisation. A posture pulling the forearm into the torso therefore moves it up to the
+//! margin and no further, instead of making the QP give up pose for posture against a binding
+//! row. Second-order effects of a large posture move can still raise the pose's error; a call
+//! that stalls off a target within the reach sphere with the posture row on therefore continues
+//! without it from the iterate it reached: the posture progress is kept, and a reachable pose is
+//! closed. The pose has priority, as in the paper, where the posture is the secondary criterion.
 
 pub mod collision;
 pub mod qp;
@@ -527,21 +529,6 @@ impl LimbIk {
             g[5] = s.leg_ankle_posture[0].clamp(self.q_min[5], self.q_max[5]) - q[5];
             g[6] = s.leg_ankle_posture[1].clamp(self.q_min[6], self.q_max[6]) - q[6];
         }
-        let has_posture = with_posture && w3 > 0.0 && g.amax() > 0.0;
-        if has_posture {
-            // The nullspace of the joints not at a limit: a posture move of a blocked joint
-            // would be clipped by the bounds and leak into the pose.
-            let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
-            let d = Mat7::from_diagonal(&free);
-            let reg = d * a * d + Mat7::identity() * (mu * mu);
-            let p = match reg.cholesky() {
-                Some(c) => d * c.inverse() * d * (mu * mu),
-                None => Mat7::zeros(),
-            };
-            let pp = p.transpose() * p * (w3 * w3);
-            h += pp;
-            f -= pp * g;
-        }
         let step = Vec7::repeat(s.max_step);
         let lo = (self.q_min - q).sup(&-step).inf(&Vec7::zeros());
         let hi = (self.q_max - q).inf(&step).sup(&Vec7::zeros());
@@ -561,6 +548,42 @@ impl LimbIk {
             if d2 < act && (t2 - t).abs() > 0.2 {
                 let jc = je * (1.0 - t2) + jw * t2;
                 rows[1] = LinearRow { a: -(jc.transpose() * n2), b: (d2 - margin).max(0.0) };
+            }
+        }
+        let mut has_posture = with_posture && w3 > 0.0 && g.amax() > 0.0;
+        if has_posture {
+            // The posture moves in the nullspace of the pose and of the joints not at a limit
+            // (a posture move of a blocked joint would be clipped by the bounds and leak into
+            // the pose), ...
+            let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
+            let d = Mat7::from_diagonal(&free);
+            let p = match (d * a * d + Mat7::identity() * (mu * mu)).cholesky() {
+                Some(c) => d * c.inverse() * d * (mu * mu),
+                None => Mat7::zeros(),
+            };
+            // ... and only as far as the bounds and the collision rows let it (module doc): a
+            // posture target beyond a binding row or bound would make the QP give up pose for it.
+            let pg = p * g;
+            let mut reach: Real = 1.0;
+            for r in &rows {
+                let ap = r.a.dot(&pg);
+                if ap > r.b {
+                    reach = reach.min(r.b / ap);
+                }
+            }
+            for i in 0..7 {
+                if pg[i] > hi[i] {
+                    reach = reach.min(hi[i] / pg[i]);
+                } else if pg[i] < lo[i] {
+                    reach = reach.min(lo[i] / pg[i]);
+                }
+            }
+            // A posture move below the stall tolerance is none: no posture row.
+            has_posture = reach * pg.amax() > s.stall_tolerance;
+            if has_posture {
+                let pp = p.transpose() * p * (w3 * w3);
+                h += pp;
+                f -= pp * (g * reach);
             }
         }
         IterationQp { h, f, lo, hi, rows, has_posture }
