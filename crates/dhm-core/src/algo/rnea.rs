@@ -37,13 +37,26 @@ pub(crate) fn rnea_impl<'a>(
 /// wrenches (in body frames) reads them from `data` before [`rnea_backward`].
 pub(crate) fn rnea_forward(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: Option<&DVec>) -> Result<(), DimError> {
     check_q(model, q)?;
+    forward_pass(model, data, base, Some(q), v, a)
+}
+
+/// [`rnea_forward`] on the poses a previous call left in `data` (at the same q and base pose):
+/// twists, accelerations and inertial forces only.
+pub(crate) fn rnea_forward_on_poses(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: Option<&DVec>) -> Result<(), DimError> {
+    forward_pass(model, data, base, None, v, a)
+}
+
+fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DVec>, v: &DVec, a: Option<&DVec>) -> Result<(), DimError> {
     check_v(model, "v", v)?;
     if let Some(a) = a {
         check_v(model, "a", a)?;
     }
     for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
-        let x = super::kinematics::update_body_pose(data, base, i, b, q);
+        let x = match q {
+            Some(q) => super::kinematics::update_body_pose(data, base, i, b, q),
+            None => data.parent_from_body[i],
+        };
         let (vp, ap) = match b.parent {
             Some(p) => (data.v[p.0], data.a[p.0]),
             None => (base.velocity, base.acceleration),

@@ -31,6 +31,8 @@ pub(super) struct LimbCtl {
     q7: DVec,
     v7: DVec,
     a7: DVec,
+    /// The q7 of the poses in `sub_data` (NaN: none yet).
+    posed_at: DVec,
     fext: Vec<Force>,
 }
 
@@ -86,6 +88,7 @@ impl LimbCtl {
             q7: DVec::zeros(7),
             v7: DVec::zeros(7),
             a7: DVec::zeros(7),
+            posed_at: DVec::from_element(7, Real::NAN),
             fext: vec![Force::zero(); nb],
         }
     }
@@ -201,8 +204,15 @@ impl LimbCtl {
         // The forward pass first: the tip's reference pose, which expresses the filtered tip
         // wrench on the tip body, comes from its poses (limb base at identity; RNEA's torques
         // do not depend on the base's pose, only on its motion).
+        // The poses are at q_ik, which the IK changes at most once per step: kept from the last
+        // stage while it holds.
         let base_at_identity = BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f };
-        algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
+        if self.posed_at.as_slice() == self.q7.as_slice() {
+            algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
+        } else {
+            algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
+            self.posed_at.copy_from(&self.q7);
+        }
         let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
         let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
         let w_about_base = SpatialTransform::from_translation(tip_ref).act_force(&w_f);
