@@ -61,6 +61,32 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, base: &BaseMotion, q: 
 pub fn forward_kinematics_vel(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec) -> Result<(), DimError> {
     check_v(model, "v", v)?;
     forward_kinematics(model, data, base, q)?;
+    twists(model, data, base, v);
+    Ok(())
+}
+
+/// Poses, twists and spatial accelerations (base acceleration, hence gravity, included): also
+/// fills `data.a`. The classical acceleration of a point p of body i is
+/// `a.linear + a.angular × p + v.angular × (v.linear + v.angular × p)` (body frame).
+pub fn forward_kinematics_acc(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec) -> Result<(), DimError> {
+    check_v(model, "a", a)?;
+    forward_kinematics_vel(model, data, base, q, v)?;
+    accelerations(model, data, base, v, a);
+    Ok(())
+}
+
+/// [`forward_kinematics_acc`] on the poses already in `data` (at the same q and base pose):
+/// twists and accelerations only.
+pub(crate) fn forward_kinematics_acc_on_poses(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) -> Result<(), DimError> {
+    check_v(model, "v", v)?;
+    check_v(model, "a", a)?;
+    twists(model, data, base, v);
+    accelerations(model, data, base, v, a);
+    Ok(())
+}
+
+/// `data.v` from the poses `data.parent_from_body`.
+fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
     for (i, b) in model.bodies().iter().enumerate() {
         let vp = match b.parent {
             Some(p) => data.v[p.0],
@@ -72,15 +98,10 @@ pub fn forward_kinematics_vel(model: &Model, data: &mut Data, base: &BaseMotion,
         }
         data.v[i] = vi;
     }
-    Ok(())
 }
 
-/// Poses, twists and spatial accelerations (base acceleration, hence gravity, included): also
-/// fills `data.a`. The classical acceleration of a point p of body i is
-/// `a.linear + a.angular × p + v.angular × (v.linear + v.angular × p)` (body frame).
-pub fn forward_kinematics_acc(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec) -> Result<(), DimError> {
-    check_v(model, "a", a)?;
-    forward_kinematics_vel(model, data, base, q, v)?;
+/// `data.a` from the poses and twists.
+fn accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) {
     for (i, b) in model.bodies().iter().enumerate() {
         let ap = match b.parent {
             Some(p) => data.a[p.0],
@@ -92,7 +113,6 @@ pub fn forward_kinematics_acc(model: &Model, data: &mut Data, base: &BaseMotion,
         }
         data.a[i] = ai;
     }
-    Ok(())
 }
 
 /// Fills `data.world_from_frame` from `data.world_from_body` (call after forward kinematics).

@@ -90,6 +90,7 @@ impl Human {
             // Not a posture: the first derivative computes the composite inertias.
             ref_inertia_q: DVec::from_element(nv, Real::NAN),
             kin,
+            kin_q: DVec::from_element(nv, Real::NAN),
             limbs,
             posture_dofs,
             posture_k,

@@ -41,8 +41,16 @@ impl Human {
         let model = &self.hm.model;
         let nv = self.layout.nv;
         let t_r = self.params.reaction_time_s;
-        // Kinematics in the seat frame; torso joint accelerations left out (module doc).
-        algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
+        // Kinematics in the seat frame; torso joint accelerations left out (module doc). The
+        // seat is the base at identity, so at the q of the read-access kinematics (the step's
+        // first stage) their poses are this stage's.
+        if *q == self.kin_q {
+            self.data.parent_from_body.copy_from_slice(&self.kin.parent_from_body);
+            self.data.world_from_body.copy_from_slice(&self.kin.world_from_body);
+            algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
+        } else {
+            algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
+        }
         // External wrenches into body frames.
         for f in self.fext_full.iter_mut() {
             *f = Force::zero();

@@ -147,8 +147,9 @@ pub struct Human {
     data_ref: Data,
     ref_inertia_q: DVec,
     /// Forward kinematics (poses, twists relative to the seat) at the current state, for the
-    /// read access.
+    /// read access, and the q they are at (NaN: none yet).
     kin: Data,
+    kin_q: DVec,
     limbs: Vec<LimbCtl>,
     /// Torso and neck DOFs and their gains and limits.
     posture_dofs: Vec<usize>,
@@ -304,6 +305,7 @@ impl Human {
         self.v_s.copy_from(&self.state.x.rows(nv, nv));
         // Sizes are the model's own: this cannot fail.
         let _ = algo::forward_kinematics_vel(&self.hm.model, &mut self.kin, &BaseMotion::fixed(Vec3::zeros()), &self.q_s, &self.v_s);
+        self.kin_q.copy_from(&self.q_s);
     }
 
     /// Checks a step's inputs: every number finite, targets proper rotations, frames in the model.
