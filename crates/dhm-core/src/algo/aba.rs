@@ -6,12 +6,20 @@
 //! `u = τ − sᵀpA`, `Ia = IA − U Uᵀ/D`, `pa = pA + Ia c + U u/D`, accumulated into the parent.
 //! Fixed joints pass `IA` and `pA + IA c` on whole. Pass 3: `a = x⁻¹ a_λ + c`,
 //! `q̈ = (u − Uᵀa)/D`, `a += s q̈`. Output: `data.ddq` [rad/s²].
+//!
+//! `Ia` moves to the parent in 3×3 blocks ([`ArticulatedBlocks`]: the symmetric rank-1 update,
+//! then cross products for the translation, none for a zero one). For a joint about a coordinate
+//! axis `±e_K` (every joint of the built-in human), U is ±column K of IA and D its diagonal
+//! entry; if its placement has no rotation either, `parent_from_body` rotates in one coordinate
+//! plane, and its transforms of `Ia`, `pa` and `a` touch that plane only (the products of the
+//! general forms without their exact zeros).
 
+use super::crba::JointRotation;
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
-use crate::math::{DVec, Vec3, Vec6};
+use crate::math::{DVec, Mat3, Mat6, Real, Vec3, Vec6};
 use crate::model::{BaseMotion, Data, Model};
-use crate::spatial::{transform_articulated_to_parent, Force, Motion};
+use crate::spatial::{ArticulatedBlocks, Force, Motion};
 
 /// Joint accelerations under torques `tau` at `(q, v)`, given the base motion and external
 /// wrenches (`fext[i]` on body i, body frame, about its origin). Needs a model whose every DOF
@@ -59,10 +67,12 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
     let bodies = model.bodies();
     for (i, b) in bodies.iter().enumerate() {
         let vi = data.v[i];
-        data.c[i] = match (b.dof, joint_axis(&b.joint.kind)) {
+        let axis = joint_axis(&b.joint.kind);
+        data.c[i] = match (b.dof, axis) {
             (Some(d), Some(ax)) => vi.cross_motion(&Motion::new(ax * v[d], Vec3::zeros())),
             _ => Motion::zero(),
         };
+        data.aba_rotation[i] = rotation_form(axis, &data.parent_from_body[i].rotation);
         data.ia[i] = b.inertia.to_matrix();
         let mut pa = vi.cross_force(&b.inertia.mul_motion(&vi));
         if let Some(fe) = fext {
@@ -72,36 +82,51 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
     }
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
-        let ia = data.ia[i];
+        let ia = &data.ia[i];
         let ci = data.c[i].to_vec6();
         let (ia_pass, pa_pass) = match (b.dof, joint_axis(&b.joint.kind)) {
             (Some(d), Some(ax)) => {
-                // U = IA s with s = [axis; 0]: the first three columns of IA times the axis.
-                let u_vec: Vec6 = ia.fixed_columns::<3>(0) * ax;
-                let dd = ax.dot(&u_vec.fixed_rows::<3>(0));
-                let uu = tau[d] - ax.dot(&data.pa[i].angular);
+                let (u_vec, dd, uu) = joint_projections(ia, &data.pa[i], ax, tau[d]);
                 data.u_vec[i] = u_vec;
                 data.d[i] = dd;
                 data.u[i] = uu;
                 if b.parent.is_none() {
                     continue;
                 }
-                let ia_a = ia - u_vec * u_vec.transpose() / dd;
-                let pa = data.pa[i].to_vec6() + ia_a * ci + u_vec * (uu / dd);
+                // Ia = IA − U Uᵀ/D, pa = pA + Ia c + U u/D = pA + IA c + U (u − Uᵀc)/D.
+                let ia_a = ArticulatedBlocks::rank_one_update(ia, &u_vec, &(u_vec / dd));
+                let pa = data.pa[i].to_vec6() + ia * ci + u_vec * ((uu - u_vec.dot(&ci)) / dd);
                 (ia_a, pa)
             }
             _ => {
                 if b.parent.is_none() {
                     continue;
                 }
-                (ia, data.pa[i].to_vec6() + ia * ci)
+                (ArticulatedBlocks::from_matrix(ia), data.pa[i].to_vec6() + ia * ci)
             }
         };
         if let Some(p) = b.parent {
             let x = &data.parent_from_body[i];
-            data.ia[p.0] += transform_articulated_to_parent(&ia_pass, x);
-            let fp = x.act_force(&Force::from_vec6(&pa_pass));
-            data.pa[p.0] += fp;
+            let pa_pass = Force::from_vec6(&pa_pass);
+            let (ia_p, pa_p) = (&mut data.ia[p.0], &mut data.pa[p.0]);
+            match data.aba_rotation[i] {
+                JointRotation::AboutX => {
+                    ia_pass.add_moved_about::<0>(x, ia_p);
+                    *pa_p += x.act_force_about::<0>(&pa_pass);
+                }
+                JointRotation::AboutY => {
+                    ia_pass.add_moved_about::<1>(x, ia_p);
+                    *pa_p += x.act_force_about::<1>(&pa_pass);
+                }
+                JointRotation::AboutZ => {
+                    ia_pass.add_moved_about::<2>(x, ia_p);
+                    *pa_p += x.act_force_about::<2>(&pa_pass);
+                }
+                JointRotation::General => {
+                    ia_pass.add_moved(x, ia_p);
+                    *pa_p += x.act_force(&pa_pass);
+                }
+            }
         }
     }
     for (i, b) in bodies.iter().enumerate() {
@@ -109,13 +134,69 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             Some(p) => data.a[p.0],
             None => base.acceleration,
         };
-        let mut ai = data.parent_from_body[i].inv_act_motion(&ap) + data.c[i];
+        let x = &data.parent_from_body[i];
+        let xa = match data.aba_rotation[i] {
+            JointRotation::AboutX => x.inv_act_motion_about::<0>(&ap),
+            JointRotation::AboutY => x.inv_act_motion_about::<1>(&ap),
+            JointRotation::AboutZ => x.inv_act_motion_about::<2>(&ap),
+            JointRotation::General => x.inv_act_motion(&ap),
+        };
+        let mut ai = xa + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) / data.d[i];
             data.ddq[d] = qdd;
             ai.angular += ax * qdd;
         }
         data.a[i] = ai;
+    }
+}
+
+/// The index K of a coordinate axis `a = ±e_K` (every joint of the built-in human).
+#[inline]
+fn coordinate_axis(a: &Vec3) -> Option<usize> {
+    match (a.x == 0.0, a.y == 0.0, a.z == 0.0) {
+        (false, true, true) => Some(0),
+        (true, false, true) => Some(1),
+        (true, true, false) => Some(2),
+        _ => None,
+    }
+}
+
+/// The form of a body's `parent_from_body` rotation `r`, for a joint about `axis`: about the
+/// coordinate axis K when the axis is `±e_K` and row and column K of `r` are those of the identity
+/// (a placement without rotation), so that its transforms skip the exact zeros; general otherwise
+/// (fixed joints, and a non-finite rotation, whose NaN then spreads as before).
+#[inline]
+fn rotation_form(axis: Option<&Vec3>, r: &Mat3) -> JointRotation {
+    match axis.and_then(coordinate_axis) {
+        Some(0) if is_about::<0>(r) => JointRotation::AboutX,
+        Some(1) if is_about::<1>(r) => JointRotation::AboutY,
+        Some(2) if is_about::<2>(r) => JointRotation::AboutZ,
+        _ => JointRotation::General,
+    }
+}
+
+/// Whether row and column K of `r` are those of the identity (false if one is NaN).
+#[inline]
+fn is_about<const K: usize>(r: &Mat3) -> bool {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    r[(K, K)] == 1.0 && r[(K, i)] == 0.0 && r[(K, j)] == 0.0 && r[(i, K)] == 0.0 && r[(j, K)] == 0.0
+}
+
+/// `U = IA s`, `D = sᵀ U` and `u = τ − sᵀ pA` for `s = [a; 0]`: the angular columns of IA times
+/// a; for `a = ±e_K`, ±column K of IA, its diagonal entry and `τ ∓ pA.angular[K]` (the same
+/// numbers without the products with zeros, the sign exact).
+#[inline]
+fn joint_projections(ia: &Mat6, pa: &Force, a: &Vec3, tau: Real) -> (Vec6, Real, Real) {
+    match coordinate_axis(a) {
+        Some(k) => {
+            let sign = a[k];
+            (ia.column(k) * sign, ia[(k, k)], tau - sign * pa.angular[k])
+        }
+        None => {
+            let u_vec: Vec6 = ia.fixed_columns::<3>(0) * a;
+            (u_vec, a.dot(&u_vec.fixed_rows::<3>(0)), tau - a.dot(&pa.angular))
+        }
     }
 }
 

@@ -33,6 +33,8 @@ pub struct Data {
     pub d: Vec<Real>,
     /// `u = τ − sᵀ pA` per body (ABA).
     pub u: Vec<Real>,
+    /// The form of each body's `parent_from_body` rotation (ABA).
+    pub(crate) aba_rotation: Vec<JointRotation>,
     /// Composite rigid-body inertias (CRBA), body frames.
     pub composite: Vec<Inertia>,
     /// Composite inertias about the body origins (CRBA's working form), body frames.
@@ -71,6 +73,7 @@ impl Data {
             u_vec: vec![Vec6::zeros(); nb],
             d: vec![0.0; nb],
             u: vec![0.0; nb],
+            aba_rotation: vec![JointRotation::General; nb],
             composite: vec![Inertia::zero(); nb],
             crb_inertia: vec![OriginInertia::default(); nb],
             crb_force: vec![Force::zero(); nv],

@@ -62,20 +62,25 @@ impl Inertia {
         0.5 * v.dot(&self.mul_motion(v))
     }
     /// The 6×6 spatial inertia matrix about the frame's origin, `[angular; linear]` order.
+    #[inline]
     pub fn to_matrix(&self) -> Mat6 {
-        let cx = skew(&self.com);
         let mut m = Mat6::zeros();
-        let top_left = self.inertia_com + cx * cx.transpose() * self.mass;
-        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&top_left);
-        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * self.mass));
-        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx.transpose() * self.mass));
-        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Mat3::identity() * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.inertia_about_origin());
+        let hx = skew(&(self.com * self.mass));
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&hx);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&hx.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&Mat3::from_diagonal_element(self.mass));
         m
     }
-    /// Rotational inertia about the frame's origin, `I_c + m [c]×[c]×ᵀ` [kg·m²].
+    /// Rotational inertia about the frame's origin, `I_c + m [c]×[c]×ᵀ` [kg·m²], entry by entry:
+    /// `[c]×[c]×ᵀ = |c|² 1 − c cᵀ` has the sum of the other two squares on its diagonal and
+    /// `−c_p c_q` off it.
     pub fn inertia_about_origin(&self) -> Mat3 {
-        let cx = skew(&self.com);
-        self.inertia_com + cx * cx.transpose() * self.mass
+        let c = &self.com;
+        let (xx, yy, zz) = (c.x * c.x, c.y * c.y, c.z * c.z);
+        let (xy, xz, yz) = (-(c.x * c.y), -(c.x * c.z), -(c.y * c.z));
+        let cc = Mat3::new(yy + zz, xy, xz, xy, xx + zz, yz, xz, yz, xx + yy);
+        self.inertia_com + cc * self.mass
     }
     /// Checks physical consistency: finite, m ≥ 0, `I_c` symmetric with non-negative principal
     /// moments that satisfy the triangle inequality. Returns a description of the first problem.
@@ -118,26 +123,4 @@ impl Add for Inertia {
         let ic = self.inertia_com + o.inertia_com + d1 * d1.transpose() * self.mass + d2 * d2.transpose() * o.mass;
         Inertia { mass: m, com: c, inertia_com: ic }
     }
-}
-
-/// Transforms a symmetric 6×6 (articulated) inertia from a child frame c to its parent p,
-/// `I_p = ᵖX_c* I_c ᶜX_p`, given `p_from_c` — in 3×3 blocks, without forming 6×6 products.
-#[inline]
-pub fn transform_articulated_to_parent(i_c: &Mat6, p_from_c: &SpatialTransform) -> Mat6 {
-    let r = &p_from_c.rotation;
-    let rt = r.transpose();
-    let a: Mat3 = r * i_c.fixed_view::<3, 3>(0, 0) * rt;
-    let b: Mat3 = r * i_c.fixed_view::<3, 3>(0, 3) * rt;
-    let c: Mat3 = r * i_c.fixed_view::<3, 3>(3, 3) * rt;
-    let t = skew(&p_from_c.translation);
-    let tc = t * c;
-    let bp = b + tc;
-    let tbt = t * b.transpose();
-    let ap = a + tbt + tbt.transpose() - tc * t;
-    let mut out = Mat6::zeros();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&ap);
-    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&bp);
-    out.fixed_view_mut::<3, 3>(3, 0).copy_from(&bp.transpose());
-    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&c);
-    out
 }

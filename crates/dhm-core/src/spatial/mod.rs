@@ -9,13 +9,16 @@
 //!
 //! Source: R. Featherstone, *Rigid Body Dynamics Algorithms* (2008), ch. 2.
 
+mod articulated;
 mod force;
 mod inertia;
 mod motion;
 mod transform;
 
+pub use articulated::transform_articulated_to_parent;
+pub(crate) use articulated::ArticulatedBlocks;
 pub use force::Force;
-pub use inertia::{transform_articulated_to_parent, Inertia};
+pub use inertia::Inertia;
 pub use motion::Motion;
 pub(crate) use transform::rotation_about;
 pub use transform::SpatialTransform;

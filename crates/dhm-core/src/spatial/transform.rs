@@ -103,6 +103,19 @@ impl SpatialTransform {
     pub fn inv_act_force(&self, f: &Force) -> Force {
         Force { angular: self.rotation.tr_mul(&(f.angular - self.translation.cross(&f.linear))), linear: self.rotation.tr_mul(&f.linear) }
     }
+    /// [`Self::act_force`] for a rotation about coordinate axis K (rows and columns K of the
+    /// rotation those of the identity): the same products without the exact zeros.
+    #[inline]
+    pub(crate) fn act_force_about<const K: usize>(&self, f: &Force) -> Force {
+        let lin = rotate_about::<K>(&self.rotation, &f.linear);
+        Force { angular: rotate_about::<K>(&self.rotation, &f.angular) + self.translation.cross(&lin), linear: lin }
+    }
+    /// [`Self::inv_act_motion`] for a rotation about coordinate axis K.
+    #[inline]
+    pub(crate) fn inv_act_motion_about<const K: usize>(&self, m: &Motion) -> Motion {
+        let r = &self.rotation;
+        Motion { angular: tr_rotate_about::<K>(r, &m.angular), linear: tr_rotate_about::<K>(r, &(m.linear - self.translation.cross(&m.angular))) }
+    }
     /// The 6×6 motion transform matrix `ᵃX_b = [R 0; [t]×R R]`.
     pub fn motion_matrix(&self) -> Mat6 {
         let mut x = Mat6::zeros();
@@ -150,4 +163,25 @@ pub(crate) fn rotation_about(axis: &Vec3, angle: Real) -> Mat3 {
     let (s, c) = angle.sin_cos();
     let k = skew(axis);
     Mat3::identity() + k * s + (k * k) * (1.0 - c)
+}
+
+/// `R v` for R a rotation about coordinate axis K: component K unchanged, the other two from
+/// R's 2×2 block.
+#[inline]
+fn rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = *v;
+    out[i] = r[(i, i)] * v[i] + r[(i, j)] * v[j];
+    out[j] = r[(j, i)] * v[i] + r[(j, j)] * v[j];
+    out
+}
+
+/// `Rᵀ v` for R a rotation about coordinate axis K.
+#[inline]
+fn tr_rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let mut out = *v;
+    out[i] = r[(i, i)] * v[i] + r[(j, i)] * v[j];
+    out[j] = r[(i, j)] * v[i] + r[(j, j)] * v[j];
+    out
 }
