@@ -14,10 +14,10 @@
 //! plane, and its transforms of `Ia`, `pa` and `a` touch that plane only (the products of the
 //! general forms without their exact zeros).
 
-use super::crba::JointRotation;
+use super::crba::{coordinate_axis, rotation_form, JointRotation};
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
-use crate::math::{DVec, Mat3, Mat6, Real, Vec3, Vec6};
+use crate::math::{DVec, Mat6, Real, Vec3, Vec6};
 use crate::model::{BaseMotion, Data, Model};
 use crate::spatial::{ArticulatedBlocks, Force, Motion};
 
@@ -149,38 +149,6 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         }
         data.a[i] = ai;
     }
-}
-
-/// The index K of a coordinate axis `a = ±e_K` (every joint of the built-in human).
-#[inline]
-fn coordinate_axis(a: &Vec3) -> Option<usize> {
-    match (a.x == 0.0, a.y == 0.0, a.z == 0.0) {
-        (false, true, true) => Some(0),
-        (true, false, true) => Some(1),
-        (true, true, false) => Some(2),
-        _ => None,
-    }
-}
-
-/// The form of a body's `parent_from_body` rotation `r`, for a joint about `axis`: about the
-/// coordinate axis K when the axis is `±e_K` and row and column K of `r` are those of the identity
-/// (a placement without rotation), so that its transforms skip the exact zeros; general otherwise
-/// (fixed joints, and a non-finite rotation, whose NaN then spreads as before).
-#[inline]
-fn rotation_form(axis: Option<&Vec3>, r: &Mat3) -> JointRotation {
-    match axis.and_then(coordinate_axis) {
-        Some(0) if is_about::<0>(r) => JointRotation::AboutX,
-        Some(1) if is_about::<1>(r) => JointRotation::AboutY,
-        Some(2) if is_about::<2>(r) => JointRotation::AboutZ,
-        _ => JointRotation::General,
-    }
-}
-
-/// Whether row and column K of `r` are those of the identity (false if one is NaN).
-#[inline]
-fn is_about<const K: usize>(r: &Mat3) -> bool {
-    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-    r[(K, K)] == 1.0 && r[(K, i)] == 0.0 && r[(K, j)] == 0.0 && r[(i, K)] == 0.0 && r[(j, K)] == 0.0
 }
 
 /// `U = IA s`, `D = sᵀ U` and `u = τ − sᵀ pA` for `s = [a; 0]`: the angular columns of IA times

@@ -26,7 +26,7 @@ use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DMat, DVec, Mat3, Real, Vec3};
 use crate::model::{BaseMotion, BodyId, Data, Model};
-use crate::spatial::{Force, Inertia, SpatialTransform};
+use crate::spatial::{rotate_about, Force, Inertia, SpatialTransform};
 
 /// A rigid-body (or composite) inertia about its frame's origin in the ten numbers that add
 /// (RBDA §2.13): mass m \[kg\], first moment `h = m c` [kg·m] and rotational inertia about the
@@ -162,17 +162,6 @@ impl OriginInertia {
     }
 }
 
-/// `R v` for R a rotation about coordinate axis K: component K unchanged, the other two from the
-/// 2×2 block (the same products and sums as `R * v`, without the exact zeros).
-#[inline]
-fn rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
-    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-    let mut out = *v;
-    out[i] = r[(i, i)] * v[i] + r[(i, j)] * v[j];
-    out[j] = r[(j, i)] * v[i] + r[(j, j)] * v[j];
-    out
-}
-
 /// `x* f` for each column, with `x` a rotation about coordinate axis K and a translation (zero
 /// for the intermediate bodies of a multi-axis joint): as [`SpatialTransform::act_force`].
 #[inline]
@@ -205,24 +194,44 @@ pub(crate) enum JointRotation {
 }
 
 /// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`
-/// (`kinematics::joint_transform`), and the form of its rotation: planar when the placement has
-/// no rotation and `a` is a coordinate axis.
+/// (`kinematics::joint_transform`), and the form of its rotation ([`rotation_form`]).
 #[inline]
 fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
     let x = super::kinematics::joint_transform(placement, Some(a), q);
-    // (A non-finite q leaves no exact zeros: the general path spreads its NaN as before.)
-    let form = if placement.rotation == Mat3::identity() && q.is_finite() {
-        // An axis along e_K leaves row and column K of the identity in the rotation.
-        match (a.x == 0.0, a.y == 0.0, a.z == 0.0) {
-            (false, true, true) => JointRotation::AboutX,
-            (true, false, true) => JointRotation::AboutY,
-            (true, true, false) => JointRotation::AboutZ,
-            _ => JointRotation::General,
-        }
-    } else {
-        JointRotation::General
-    };
+    let form = rotation_form(Some(a), &x.rotation);
     (x, form)
+}
+
+/// The index K of a coordinate axis `a = ±e_K` (every joint of the built-in human).
+#[inline]
+pub(crate) fn coordinate_axis(a: &Vec3) -> Option<usize> {
+    match (a.x == 0.0, a.y == 0.0, a.z == 0.0) {
+        (false, true, true) => Some(0),
+        (true, false, true) => Some(1),
+        (true, true, false) => Some(2),
+        _ => None,
+    }
+}
+
+/// The form of a body's `parent_from_body` rotation `r`, for a joint about `axis`: about the
+/// coordinate axis K when the axis is `±e_K` and row and column K of `r` are those of the identity
+/// (a placement without rotation), so that its transforms skip the exact zeros; general otherwise
+/// (fixed joints, and a non-finite rotation, whose NaN then spreads as before).
+#[inline]
+pub(crate) fn rotation_form(axis: Option<&Vec3>, r: &Mat3) -> JointRotation {
+    match axis.and_then(coordinate_axis) {
+        Some(0) if is_about::<0>(r) => JointRotation::AboutX,
+        Some(1) if is_about::<1>(r) => JointRotation::AboutY,
+        Some(2) if is_about::<2>(r) => JointRotation::AboutZ,
+        _ => JointRotation::General,
+    }
+}
+
+/// Whether row and column K of `r` are those of the identity (false if one is NaN).
+#[inline]
+fn is_about<const K: usize>(r: &Mat3) -> bool {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    r[(K, K)] == 1.0 && r[(K, i)] == 0.0 && r[(K, j)] == 0.0 && r[(i, K)] == 0.0 && r[(j, K)] == 0.0
 }
 
 /// Fills `data.mass_matrix` (both triangles) at `q` and returns it. Updates

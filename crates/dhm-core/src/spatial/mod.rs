@@ -20,5 +20,5 @@ pub(crate) use articulated::ArticulatedBlocks;
 pub use force::Force;
 pub use inertia::Inertia;
 pub use motion::Motion;
-pub(crate) use transform::rotation_about;
 pub use transform::SpatialTransform;
+pub(crate) use transform::{rotate_about, rotation_about};

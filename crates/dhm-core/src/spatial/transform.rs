@@ -168,7 +168,7 @@ pub(crate) fn rotation_about(axis: &Vec3, angle: Real) -> Mat3 {
 /// `R v` for R a rotation about coordinate axis K: component K unchanged, the other two from
 /// R's 2×2 block.
 #[inline]
-fn rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
+pub(crate) fn rotate_about<const K: usize>(r: &Mat3, v: &Vec3) -> Vec3 {
     let (i, j) = ((K + 1) % 3, (K + 2) % 3);
     let mut out = *v;
     out[i] = r[(i, i)] * v[i] + r[(i, j)] * v[j];
