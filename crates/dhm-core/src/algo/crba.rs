@@ -318,6 +318,69 @@ pub fn composite_inertias(model: &Model, data: &mut Data, world_from_base: &Spat
     Ok(())
 }
 
+/// [`composite_inertias`] at `q` on a `data` that holds them at `q_prev` (and nothing has
+/// written since), from the same `world_from_base`: only what the changed DOFs move is
+/// recomputed — the changed joints' transforms, the composites of their ancestors, the poses
+/// below them — with the same operations in the same order, so the result is the same bit for
+/// bit. A `q_prev` with a NaN (none yet) computes everything. For a caller that keeps a `Data`
+/// for this alone (the human's torso feed-forward, whose reference posture changes in the arms
+/// only).
+pub(crate) fn composite_inertias_since(model: &Model, data: &mut Data, world_from_base: &SpatialTransform, q: &DVec, q_prev: &DVec) -> Result<(), DimError> {
+    check_q(model, q)?;
+    check_q(model, q_prev)?;
+    if q_prev.iter().any(|x| x.is_nan()) {
+        return composite_inertias(model, data, world_from_base, q);
+    }
+    let bodies = model.bodies();
+    // `crb_dirty[i]`: body i's pose changes (its joint or an ancestor's moved); `composite_dirty`:
+    // its composite does (a joint below it moved).
+    for (i, b) in bodies.iter().enumerate() {
+        let moved = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) if q[d] != q_prev[d] => {
+                let (x, form) = revolute_transform(&b.joint.parent_from_joint, a, q[d]);
+                data.parent_from_body[i] = x;
+                data.crb_rotation[i] = form;
+                true
+            }
+            _ => false,
+        };
+        let posed = moved || b.parent.is_some_and(|p| data.crb_posed[p.0]);
+        data.crb_posed[i] = posed;
+        data.crb_dirty[i] = false;
+        if posed {
+            let parent_pose = b.parent.map_or(*world_from_base, |p| data.world_from_body[p.0]);
+            data.world_from_body[i] = parent_pose * data.parent_from_body[i];
+        }
+    }
+    for i in (0..bodies.len()).rev() {
+        if let Some(p) = bodies[i].parent {
+            let moved = bodies[i].dof.is_some_and(|d| q[d] != q_prev[d]);
+            if moved || data.crb_dirty[i] {
+                data.crb_dirty[p.0] = true;
+            }
+        }
+    }
+    for (i, b) in bodies.iter().enumerate() {
+        if data.crb_dirty[i] {
+            data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
+        }
+    }
+    for i in (0..bodies.len()).rev() {
+        if let Some(p) = bodies[i].parent {
+            if data.crb_dirty[p.0] {
+                let ic = data.crb_inertia[i];
+                ic.add_to_parent(&data.parent_from_body[i], data.crb_rotation[i], &mut data.crb_inertia[p.0]);
+            }
+        }
+    }
+    for i in 0..bodies.len() {
+        if data.crb_dirty[i] {
+            data.composite[i] = data.crb_inertia[i].to_inertia();
+        }
+    }
+    Ok(())
+}
+
 /// The first pass of [`crba`] and [`composite_inertias`]: each body's `parent_from_body` at `q`,
 /// the form of its rotation (`planar: false` takes the general 3×3 path for every joint) and its
 /// own inertia as the start of its composite.
@@ -480,6 +543,37 @@ mod tests {
             assert!(d1.crb_rotation.iter().skip(1).all(|r| *r != JointRotation::General), "the pelvis alone is fixed");
             let general = crba_impl(&model, &mut d2, &q, false).unwrap();
             assert!(&fast == general, "max difference {:e}", (&fast - general).amax());
+        }
+    }
+
+    #[test]
+    fn the_incremental_composites_are_the_full_ones_bit_for_bit() {
+        // A sequence of postures, each changing a random subset of the DOFs (one, a few, all,
+        // none), from a random base pose: the update equals a full pass at every posture.
+        let mut rng = ChaCha8Rng::seed_from_u64(6);
+        for model in [crate::HumanModel::builtin_male().unwrap().model, crate::samples::random_tree(15, 7)] {
+            let base = SpatialTransform::new(rotation_about(&Vec3::new(0.3, -0.5, 0.8).normalize(), 0.9), Vec3::new(0.1, -0.2, 0.3));
+            let (mut inc, mut full) = (model.make_data(), model.make_data());
+            let nv = model.nv();
+            let mut q_prev = DVec::from_element(nv, Real::NAN);
+            let mut q = DVec::from_fn(nv, |_, _| rng.random_range(-3.0..3.0));
+            let mut changed_somewhere = 0;
+            for step in 0..60 {
+                composite_inertias_since(&model, &mut inc, &base, &q, &q_prev).unwrap();
+                composite_inertias(&model, &mut full, &base, &q).unwrap();
+                assert!(inc.composite == full.composite, "{} step {step}: composites differ", model.name);
+                assert!(inc.world_from_body == full.world_from_body, "{} step {step}: poses differ", model.name);
+                changed_somewhere += usize::from(inc.crb_dirty.iter().any(|d| !d));
+                q_prev.copy_from(&q);
+                let share = [0.0, 0.05, 0.3, 1.0][step % 4];
+                for d in 0..nv {
+                    if rng.random_range(0.0..1.0) < share {
+                        q[d] += rng.random_range(-0.5..0.5);
+                    }
+                }
+            }
+            // The update did skip bodies.
+            assert!(changed_somewhere > 30, "{}: {changed_somewhere}", model.name);
         }
     }
 }

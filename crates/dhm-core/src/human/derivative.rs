@@ -97,8 +97,10 @@ impl Human {
         // moves rigidly with the filtered seat, so each joint's torque comes from the composite
         // inertia of what it carries (`algo::composite_inertias`), computed once per reference
         // posture instead of a whole-body RNEA per stage.
+        // Only the arms' reference posture changes in a step: the update recomputes what they move.
         if self.ref_inertia_q != self.q_ref_full {
-            algo::composite_inertias(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full).map_err(dim)?;
+            algo::crba::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
+                .map_err(dim)?;
             self.ref_inertia_q.copy_from(&self.q_ref_full);
         }
         for (k, &d) in self.posture_dofs.iter().enumerate() {

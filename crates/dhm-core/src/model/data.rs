@@ -43,6 +43,10 @@ pub struct Data {
     pub(crate) crb_force: Vec<Force>,
     /// The form of each body's `parent_from_body` rotation (CRBA).
     pub(crate) crb_rotation: Vec<JointRotation>,
+    /// Per body, whether its pose and whether its composite inertia changed in the last
+    /// incremental update of the composite inertias.
+    pub(crate) crb_posed: Vec<bool>,
+    pub(crate) crb_dirty: Vec<bool>,
     /// Joint torques [N·m] (RNEA output), length nv.
     pub tau: DVec,
     /// Joint accelerations [rad/s²] (ABA output), length nv.
@@ -78,6 +82,8 @@ impl Data {
             crb_inertia: vec![OriginInertia::default(); nb],
             crb_force: vec![Force::zero(); nv],
             crb_rotation: vec![JointRotation::General; nb],
+            crb_posed: vec![false; nb],
+            crb_dirty: vec![false; nb],
             tau: DVec::zeros(nv),
             ddq: DVec::zeros(nv),
             mass_matrix: DMat::zeros(nv, nv),
