@@ -384,7 +384,7 @@ impl Human {
                         x.fixed_rows_mut::<4>(o).unscale_mut(n);
                     }
                 }
-                match x.iter().position(|v| !v.is_finite()) {
+                match x.as_slice().iter().position(|v| !v.is_finite()) {
                     Some(i) => {
                         // Leave the state as it was before the step, so that it can be inspected or saved.
                         x.copy_from(x0);
