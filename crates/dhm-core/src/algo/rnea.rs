@@ -5,7 +5,7 @@
 //! forces `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ − fextᵢ`. Backward pass: `τᵢ = sᵢᵀ fᵢ`,
 //! `f_λ += x fᵢ`. Output: `data.tau`, length nv [N·m].
 
-use super::{axis_motion, check_fext, check_q, check_v, joint_axis};
+use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::DVec;
 use crate::model::{BaseMotion, Data, Model};
@@ -64,9 +64,12 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
         let mut vi = x.inv_act_motion(&vp);
         let mut ai = x.inv_act_motion(&ap);
         if let (Some(d), Some(ax)) = (b.dof, ax) {
-            let sqd = axis_motion(ax, v[d]);
-            vi += sqd;
-            ai += vi.cross_motion(&sqd);
+            // s q̇ = [axis q̇; 0]: vᵢ += s q̇ and aᵢ += vᵢ ×ₘ s q̇ without the zero linear part's
+            // products.
+            let w = ax * v[d];
+            vi.angular += w;
+            ai.angular += vi.angular.cross(&w);
+            ai.linear += vi.linear.cross(&w);
             if let Some(a) = a {
                 ai.angular += ax * a[d];
             }

@@ -53,31 +53,39 @@ pub struct LimbGains {
     pub max_ratio: Real,
 }
 
+/// The parameter-projection bounds of one limb (see [`LimbGains::max_ratio`]):
+/// `r √(K_i K_j)` and `r √(D_i D_j)`. They depend on the gains only, so a limb computes them once.
+#[derive(Clone, Copy, Debug)]
+pub struct AdaptiveBounds {
+    /// Bound of `abs(K_a[i,j])`.
+    pub k_a: Mat7,
+    /// Bound of `abs(D_a[i,j])`.
+    pub d_a: Mat7,
+}
+
+impl AdaptiveBounds {
+    /// The bounds of the gains `g`.
+    pub fn new(g: &LimbGains) -> Self {
+        Self { k_a: Mat7::from_fn(|r, c| g.max_ratio * (g.k[r] * g.k[c]).sqrt()), d_a: Mat7::from_fn(|r, c| g.max_ratio * (g.d[r] * g.d[c]).sqrt()) }
+    }
+}
+
 /// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`.
 pub fn adaptive_terms(g: &LimbGains, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> AdaptiveTerms {
+    adaptive_terms_within(g, &AdaptiveBounds::new(g), e, ed, k_a, d_a)
+}
+
+/// [`adaptive_terms`] with the projection bounds of `g` computed beforehand.
+pub fn adaptive_terms_within(g: &LimbGains, bounds: &AdaptiveBounds, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> AdaptiveTerms {
     let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
     let tau_apd = k_a * e + d_a * ed;
     let track = e + ed * g.kappa;
     let gamma = g.a / (1.0 + g.b * track.norm());
-    let mut k_a_rate = track * e.transpose() - k_a * gamma;
-    let mut d_a_rate = track * ed.transpose() - d_a * gamma;
-    for r in 0..7 {
-        k_a_rate.row_mut(r).scale_mut(g.q_p[r]);
-        d_a_rate.row_mut(r).scale_mut(g.q_d[r]);
-    }
-    // Parameter projection: an entry at its bound stops growing (forgetting still shrinks it).
-    for r in 0..7 {
-        for c in 0..7 {
-            let kb = g.max_ratio * (g.k[r] * g.k[c]).sqrt();
-            if k_a[(r, c)].abs() >= kb && k_a_rate[(r, c)] * k_a[(r, c)] > 0.0 {
-                k_a_rate[(r, c)] = 0.0;
-            }
-            let db = g.max_ratio * (g.d[r] * g.d[c]).sqrt();
-            if d_a[(r, c)].abs() >= db && d_a_rate[(r, c)] * d_a[(r, c)] > 0.0 {
-                d_a_rate[(r, c)] = 0.0;
-            }
-        }
-    }
+    // Learning and forgetting, row r scaled by Q_P[r] (Q_D[r]); parameter projection: an entry
+    // at its bound stops growing (forgetting still shrinks it).
+    let project = |rate: Real, m: Real, bound: Real| if m.abs() >= bound && rate * m > 0.0 { 0.0 } else { rate };
+    let k_a_rate = Mat7::from_fn(|r, c| project((track[r] * e[c] - k_a[(r, c)] * gamma) * g.q_p[r], k_a[(r, c)], bounds.k_a[(r, c)]));
+    let d_a_rate = Mat7::from_fn(|r, c| project((track[r] * ed[c] - d_a[(r, c)] * gamma) * g.q_d[r], d_a[(r, c)], bounds.d_a[(r, c)]));
     AdaptiveTerms { tau_pd, tau_apd, k_a_rate, d_a_rate, gamma }
 }
 

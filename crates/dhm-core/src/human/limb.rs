@@ -7,7 +7,7 @@ use super::outputs::HumanOutputs;
 use super::HumanError;
 use crate::algo;
 use crate::anthropometry::LimbChain;
-use crate::control::{adaptive_terms, filter, freeze_learning, limit_torque, LimbGains};
+use crate::control::{adaptive_terms_within, filter, freeze_learning, limit_torque, AdaptiveBounds, LimbGains};
 use crate::ik::{IkError, IkResult, IkTarget, LimbIk};
 use crate::math::{DVec, Mat7, Real, Vec3, Vec7};
 use crate::model::{BaseMotion, BodyId, Data, SubModel};
@@ -25,6 +25,8 @@ pub(super) struct LimbCtl {
     tip_body_full: BodyId,
     pub ik: LimbIk,
     pub gains: LimbGains,
+    /// The projection bounds of `gains` (fixed with them at construction).
+    bounds: AdaptiveBounds,
     tau_lo: Vec7,
     tau_hi: Vec7,
     pub block: LimbBlock,
@@ -33,6 +35,7 @@ pub(super) struct LimbCtl {
     a7: DVec,
     /// The q7 of the poses in `sub_data` (NaN: none yet).
     posed_at: DVec,
+    /// The limb's external wrenches for its RNEA: zero but on the tip body.
     fext: Vec<Force>,
 }
 
@@ -81,6 +84,7 @@ impl LimbCtl {
             tip_in_body,
             tip_body_full,
             ik,
+            bounds: AdaptiveBounds::new(&gains),
             gains,
             tau_lo: tau.0,
             tau_hi: tau.1,
@@ -149,7 +153,7 @@ impl LimbCtl {
         let base_from_tipbody = bm.world_from_base.inverse() * world_from_tip_body;
         let w_base = base_from_tipbody.act_force(&wrench_body);
         let tip_in_base = base_from_tipbody.transform_point(&self.tip_in_body.translation);
-        let w_tip = SpatialTransform::from_translation(tip_in_base).inv_act_force(&w_base);
+        let w_tip = Force::new(w_base.angular - tip_in_base.cross(&w_base.linear), w_base.linear);
         let w_sensed = match env.sensed {
             Some(w) => Force::new(bm.world_from_base.rotation.tr_mul(&w.angular), bm.world_from_base.rotation.tr_mul(&w.linear)),
             None => w_tip,
@@ -167,9 +171,10 @@ impl LimbCtl {
         u[7..13].copy_from_slice(u_tw.as_slice());
         u[13..19].copy_from_slice(u_acc.as_slice());
         u[19..25].copy_from_slice(u_w.as_slice());
-        for (i, xi) in b.filtered().enumerate() {
-            xd[xi] = filter::pt1_rate(x[xi], u[i], env.t_r);
-            y[i] = filter::pt1_output(x[xi], u[i], env.t_r);
+        let (xs, xds) = (&x.as_slice()[b.filtered()], &mut xd.as_mut_slice()[b.filtered()]);
+        for i in 0..LimbBlock::FILTERED {
+            xds[i] = filter::pt1_rate(xs[i], u[i], env.t_r);
+            y[i] = filter::pt1_output(xs[i], u[i], env.t_r);
         }
         let quat_f = filter::normalised(&Vector4::new(y[3], y[4], y[5], y[6]));
         let pose_f = SpatialTransform::from_quaternion(&quat_f, Vec3::new(y[0], y[1], y[2]));
@@ -215,10 +220,7 @@ impl LimbCtl {
         }
         let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
         let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
-        let w_about_base = SpatialTransform::from_translation(tip_ref).act_force(&w_f);
-        for f in self.fext.iter_mut() {
-            *f = Force::zero();
-        }
+        let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);
         self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
         let tau_i = algo::rnea::rnea_backward(&self.sub.model, &mut self.sub_data, Some(&self.fext));
         let tau_i = Vec7::from_fn(|j, _| tau_i[j]);
@@ -227,7 +229,7 @@ impl LimbCtl {
         let ed = qdref - vm;
         let k_a = Mat7::from_row_slice(x.rows(b.k_a(), 49).as_slice());
         let d_a = Mat7::from_row_slice(x.rows(b.d_a(), 49).as_slice());
-        let mut terms = adaptive_terms(&self.gains, &e, &ed, &k_a, &d_a);
+        let mut terms = adaptive_terms_within(&self.gains, &self.bounds, &e, &ed, &k_a, &d_a);
         let mut util = [0.0; 7];
         for j in 0..7 {
             let raw = tau_i[j] + terms.tau_pd[j] + terms.tau_apd[j];
@@ -238,12 +240,9 @@ impl LimbCtl {
             tau[self.chain.dofs[j]] = t;
             util[j] = u;
         }
-        for r in 0..7 {
-            for c in 0..7 {
-                xd[b.k_a() + 7 * r + c] = terms.k_a_rate[(r, c)];
-                xd[b.d_a() + 7 * r + c] = terms.d_a_rate[(r, c)];
-            }
-        }
+        // The state holds K_a and D_a row-major: their transposes' column-major storage.
+        xd.rows_mut(b.k_a(), 49).copy_from_slice(terms.k_a_rate.transpose().as_slice());
+        xd.rows_mut(b.d_a(), 49).copy_from_slice(terms.d_a_rate.transpose().as_slice());
         if let Some((out, k)) = out {
             for j in 0..7 {
                 let d = self.chain.dofs[j];
