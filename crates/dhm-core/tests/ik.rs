@@ -320,6 +320,31 @@ fn collision_sweep(with_torso: bool) -> (Real, usize) {
     (min_d, n)
 }
 
+/// The solver keeps the kinematics of its last evaluation for the next one at the same q (a
+/// warm-started call starts where the last ended): a warm-started sweep, with `forward` at
+/// other postures in between, gives exactly what a fresh solver gives from the same start.
+#[test]
+fn warm_started_solves_equal_fresh_solves() {
+    for l in limbs() {
+        let torso = l.kind.is_arm().then(|| TorsoPrism::default_for(l.kind));
+        let mut ik = solver(&l, IkSettings::default(), torso);
+        let x0 = ik.forward(&v7([0.3, 0.0, 0.8, 1.2, 0.0, 0.0, 0.0])).0;
+        let mut q = *ik.q_ref();
+        for i in 0..24 {
+            let s = i as Real / 24.0;
+            let p = x0.translation + Vec3::new(0.1 * (6.0 * s).sin(), 0.15 * s, -0.1 * (4.0 * s).cos());
+            let target = IkTarget::new(p, x0.quaternion());
+            if i % 5 == 4 {
+                ik.forward(&v7([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]));
+            }
+            let warm = ik.solve(&target, Some(q.as_slice())).unwrap();
+            let fresh = solver(&l, IkSettings::default(), torso).solve(&target, Some(q.as_slice())).unwrap();
+            assert_eq!(warm, fresh, "{:?}, target {i}", l.kind);
+            q = warm.q;
+        }
+    }
+}
+
 #[test]
 fn collision_sweep_never_enters_the_torso() {
     let (min_d, n) = collision_sweep(true);

@@ -217,6 +217,18 @@ struct Eval {
     collision: Option<(Real, Real, Vec3)>,
 }
 
+/// The part of an evaluation that depends on q alone (not on the target), kept for the next
+/// evaluation at the same q: a call's last evaluation and the next call's first, which starts
+/// from the returned q.
+#[derive(Clone, Copy)]
+struct Kinematics {
+    /// The q it was computed at (compared bit for bit).
+    q: Vec7,
+    tip_position: Vec3,
+    quat: UnitQuat,
+    collision: Option<(Real, Real, Vec3)>,
+}
+
 /// Per-call constants derived from the target.
 #[derive(Clone, Copy)]
 struct Goal {
@@ -246,6 +258,16 @@ pub struct LimbIk {
     q_ref: Vec7,
     q_buf: DVec,
     base: BaseMotion,
+    /// The q `data` holds the forward kinematics of (`None`: unknown).
+    fk_q: Option<Vec7>,
+    /// The q-dependent part of the last evaluation.
+    kinematics: Option<Kinematics>,
+}
+
+/// Whether two joint vectors are the same bit for bit (so that the kinematics at one are the
+/// kinematics at the other, signed zeros included).
+fn same_q(a: &Vec7, b: &Vec7) -> bool {
+    a.iter().zip(b.iter()).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 const NONE_POSTURE: Real = Real::NAN;
@@ -350,6 +372,8 @@ impl LimbIk {
             q_ref,
             q_buf: zeros,
             base,
+            fk_q: None,
+            kinematics: None,
         })
     }
 
@@ -391,7 +415,12 @@ impl LimbIk {
         Ok(Vec7::from_column_slice(q).sup(&self.q_min).inf(&self.q_max))
     }
 
+    /// Forward kinematics into `data`, unless it already holds them at `q`.
     fn fk(&mut self, q: &Vec7) {
+        if self.fk_q.is_some_and(|p| same_q(&p, q)) {
+            return;
+        }
+        self.fk_q = Some(*q);
         self.q_buf.copy_from(q);
         // Sizes are fixed at construction, so this cannot fail.
         let _ = forward_kinematics(&self.model, &mut self.data, &self.base, &self.q_buf);
@@ -487,22 +516,34 @@ impl LimbIk {
         Some(out)
     }
 
-    fn evaluate(&mut self, q: &Vec7, goal: &Goal) -> Eval {
+    /// The q-dependent part of an evaluation, from the last one if it was at the same q.
+    fn kinematics(&mut self, q: &Vec7) -> Kinematics {
+        if let Some(k) = self.kinematics.filter(|k| same_q(&k.q, q)) {
+            return k;
+        }
         self.fk(q);
         let x = self.tip_pose();
-        let quat = x.quaternion();
-        let e_pos = goal.position - x.translation;
+        let collision = self.torso.map(|t| t.segment_distance(&self.origin(3), &self.origin(5)));
+        let k = Kinematics { q: *q, tip_position: x.translation, quat: x.quaternion(), collision };
+        self.kinematics = Some(k);
+        k
+    }
+
+    /// Evaluates the iterate `q` against the goal.
+    fn evaluate(&mut self, q: &Vec7, goal: &Goal) -> Eval {
+        let Kinematics { quat, tip_position, collision, .. } = self.kinematics(q);
+        let e_pos = goal.position - tip_position;
         let mut q_goal = goal.orientation.into_inner().coords;
         if q_goal.dot(&quat.coords) < 0.0 {
             q_goal = -q_goal;
         }
         let e_or = q_goal - quat.coords;
-        let collision = self.torso.map(|t| t.segment_distance(&self.origin(3), &self.origin(5)));
         Eval { e_pos, e_or, quat, pos_err: e_pos.norm(), or_err: quat.angle_to(&goal.orientation), collision }
     }
 
-    /// Builds the QP of one iteration at `q` (forward kinematics at q must be current).
+    /// Builds the QP of one iteration at `q` (`ev` evaluated at `q`).
     fn build_qp(&mut self, q: &Vec7, ev: &Eval, goal: &Goal, with_posture: bool) -> IterationQp {
+        self.fk(q);
         let s = &self.settings;
         let jac = frame_jacobian(&self.model, &mut self.data, self.tip, ReferenceFrame::LocalWorldAligned);
         let j_ang: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(0, 0).into_owned();
@@ -555,10 +596,12 @@ impl LimbIk {
             // The posture moves in the nullspace of the pose and of the joints not at a limit
             // (a posture move of a blocked joint would be clipped by the bounds and leak into
             // the pose), ...
-            let free = Vec7::from_fn(|i, _| if q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9 { 1.0 } else { 0.0 });
-            let d = Mat7::from_diagonal(&free);
-            let p = match (d * a * d + Mat7::identity() * (mu * mu)).cholesky() {
-                Some(c) => d * c.inverse() * d * (mu * mu),
+            // With D = diag(free) (0 or 1), D X D keeps the entries of X in free rows and
+            // columns and zeroes the others: a mask rather than two matrix products.
+            let free: [bool; 7] = std::array::from_fn(|i| q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9);
+            let mask = |x: Mat7| Mat7::from_fn(|i, j| if free[i] && free[j] { x[(i, j)] } else { 0.0 });
+            let p = match (mask(a) + Mat7::identity() * (mu * mu)).cholesky() {
+                Some(c) => mask(c.inverse()) * (mu * mu),
                 None => Mat7::zeros(),
             };
             // ... and only as far as the bounds and the collision rows let it (module doc): a
