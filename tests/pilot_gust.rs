@@ -183,7 +183,7 @@ fn the_deflection_is_larger_for_the_longer_reaction_time() {
 }
 
 #[test]
-#[ignore = "does not hold with the paper's A = 28 m/s: the reduced-strength pilot peaks at 65 % (shoulder rotation; 83 % in the paper coupling, tests/paper_coupling.rs); the pattern appears from A = 36 m/s, see the test below, and README \"What decides the RS finding\""]
+#[ignore = "does not hold with the paper's A = 28 m/s: the reduced-strength pilot peaks at 65 % (shoulder rotation; 82 % in the paper coupling, tests/paper_coupling.rs); the pattern appears from A = 36 m/s, see the test below, and README \"What decides the RS finding\""]
 fn the_reduced_strength_pilot_saturates_a_shoulder_joint() {
     let f = default_findings();
     assert!(f.u_rs >= 0.999, "RS shoulder utilisation {:.3}", f.u_rs);
