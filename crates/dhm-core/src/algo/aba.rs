@@ -7,7 +7,7 @@
 //! Fixed joints pass `IA` and `pA + IA c` on whole. Pass 3: `a = x⁻¹ a_λ + c`,
 //! `q̈ = (u − Uᵀa)/D`, `a += s q̈`. Output: `data.ddq` [rad/s²].
 //!
-//! `Ia` moves to the parent in 3×3 blocks ([`ArticulatedBlocks`]: the symmetric rank-1 update,
+//! `Ia` moves to the parent in 3×3 blocks (`spatial::articulated`: the symmetric rank-1 update,
 //! then cross products for the translation, none for a zero one). For a joint about a coordinate
 //! axis `±e_K` (every joint of the built-in human), U is ±column K of IA and D its diagonal
 //! entry; if its placement has no rotation either, `parent_from_body` rotates in one coordinate
