@@ -2,6 +2,7 @@
 //! body frames, the four limb controllers, the torso and neck posture control, the passive joint
 //! limits, forward dynamics (ABA) and the wrench the seat transmits.
 
+use super::integrate::Stage;
 use super::limb::LimbEnv;
 use super::{ExternalWrench, Human, HumanError};
 use crate::algo;
@@ -24,20 +25,22 @@ fn dim(e: crate::DimError) -> HumanError {
 
 impl Human {
     /// ẋ = f(x, inputs); returns the wrench the body exerts on the seat (seat axes, about the
-    /// seat origin). With `capture`, fills the outputs.
-    pub(super) fn derivative(&mut self, x: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, capture: bool) -> Result<Force, HumanError> {
+    /// seat origin). At the first stage, fills the outputs.
+    pub(super) fn derivative(&mut self, x: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, stage: Stage) -> Result<Force, HumanError> {
         let nv = self.layout.nv;
         let (mut q, mut v) = (std::mem::take(&mut self.q_s), std::mem::take(&mut self.v_s));
         q.copy_from(&x.rows(0, nv));
         v.copy_from(&x.rows(nv, nv));
-        let r = self.derivative_at(x, &q, &v, xd, inp, capture);
+        let r = self.derivative_at(x, &q, &v, xd, inp, stage);
         self.q_s = q;
         self.v_s = v;
         r
     }
 
     /// [`Self::derivative`] with q and v already unpacked from x.
-    fn derivative_at(&mut self, x: &DVec, q: &DVec, v: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, capture: bool) -> Result<Force, HumanError> {
+    fn derivative_at(&mut self, x: &DVec, q: &DVec, v: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, stage: Stage) -> Result<Force, HumanError> {
+        let capture = stage == Stage::First;
+        let hold_feed_forward = stage == Stage::LaterHeldFeedForward;
         let model = &self.hm.model;
         let nv = self.layout.nv;
         let t_r = self.params.reaction_time_s;
@@ -75,7 +78,7 @@ impl Human {
                 t_r,
                 w_r: self.params.reference_filter_rad_s,
             };
-            l.derivative(&env, x, xd, &mut self.tau, capture.then_some((&mut self.out, k)))?;
+            l.derivative(&env, x, xd, &mut self.tau, hold_feed_forward, capture.then_some((&mut self.out, k)))?;
         }
         // Torso and neck: PD to the rest posture + gravity feed-forward in the filtered seat motion.
         let so = self.layout.seat;

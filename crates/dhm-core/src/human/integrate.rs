@@ -15,7 +15,8 @@ pub enum Integrator {
     /// Semi-implicit (symplectic) Euler: v += dt·q̈, then q += dt·v; other states explicit Euler.
     SemiImplicitEuler,
     /// Heun's method (the explicit trapezoidal rule, Runge–Kutta of order 2): two evaluations
-    /// per step.
+    /// per step, the second with each limb's inverse-dynamics feed-forward held from the first
+    /// ([`Stage::LaterHeldFeedForward`]).
     Heun,
     /// One evaluation of ẋ per step, each part by the method its dynamics call for: the
     /// skeleton by semi-implicit Euler (as [`Self::SemiImplicitEuler`]); the linear filters
@@ -23,6 +24,22 @@ pub enum Integrator {
     /// held over the step (an exponential integrator: no error from the filters' own time
     /// constants, however short); K_a and D_a, which change slowly, by explicit Euler.
     Split,
+}
+
+/// Which evaluation of a step [`Integrator::advance`] asks the derivative for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Stage {
+    /// The first, at the start of the step: the outputs are captured here.
+    First,
+    /// A later one, everything evaluated anew.
+    Later,
+    /// A later one with each limb's inverse-dynamics feed-forward held from the first. The
+    /// feed-forward is an RNEA of the limb at its reference state in its filtered base motion
+    /// and tip wrench: it moves with the reaction-time and reference filters only (time
+    /// constants of tens of milliseconds and more), so a 1 kHz step holds it with an error far
+    /// below the coupling's own hold (README "Speed and accuracy"); the PD and adaptive terms,
+    /// which act on the limb's own state, are evaluated anew.
+    LaterHeldFeedForward,
 }
 
 /// The linear filters of the state, which [`Integrator::Split`] integrates exactly.
@@ -83,7 +100,7 @@ impl Stages {
 
 impl Integrator {
     /// Advances `x` (length nx, its first `2 nv` entries q and q̇) by `dt` with the derivative
-    /// `f(x, ẋ, first_stage)`, which also returns a wrench of the stage (the seat reaction).
+    /// `f(x, ẋ, stage)`, which also returns a wrench of the stage (the seat reaction).
     /// Returns that wrench averaged over the step with the method's weights, which is what the
     /// step's momentum change integrates. On an error `x` is left as it was; `stages.x0` holds
     /// the start of the step either way.
@@ -94,23 +111,23 @@ impl Integrator {
         filters: &LinearFilters<'_>,
         x: &mut DVec,
         stages: &mut Stages,
-        mut f: impl FnMut(&DVec, &mut DVec, bool) -> Result<Force, E>,
+        mut f: impl FnMut(&DVec, &mut DVec, Stage) -> Result<Force, E>,
     ) -> Result<Force, E> {
         let Stages { k, xtmp, x0 } = stages;
         x0.copy_from(x);
         let [k1, k2, k3, k4] = k;
-        let w1 = f(x0, k1, true)?;
+        let w1 = f(x0, k1, Stage::First)?;
         match self {
             Integrator::Rk4 => {
                 xtmp.copy_from(x0);
                 xtmp.axpy(dt / 2.0, k1, 1.0);
-                let w2 = f(xtmp, k2, false)?;
+                let w2 = f(xtmp, k2, Stage::Later)?;
                 xtmp.copy_from(x0);
                 xtmp.axpy(dt / 2.0, k2, 1.0);
-                let w3 = f(xtmp, k3, false)?;
+                let w3 = f(xtmp, k3, Stage::Later)?;
                 xtmp.copy_from(x0);
                 xtmp.axpy(dt, k3, 1.0);
-                let w4 = f(xtmp, k4, false)?;
+                let w4 = f(xtmp, k4, Stage::Later)?;
                 x.axpy(dt / 6.0, k1, 1.0);
                 x.axpy(dt / 3.0, k2, 1.0);
                 x.axpy(dt / 3.0, k3, 1.0);
@@ -120,7 +137,7 @@ impl Integrator {
             Integrator::Heun => {
                 xtmp.copy_from(x0);
                 xtmp.axpy(dt, k1, 1.0);
-                let w2 = f(xtmp, k2, false)?;
+                let w2 = f(xtmp, k2, Stage::LaterHeldFeedForward)?;
                 x.axpy(dt / 2.0, k1, 1.0);
                 x.axpy(dt / 2.0, k2, 1.0);
                 Ok((w1 + w2) * 0.5)

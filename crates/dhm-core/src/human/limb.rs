@@ -37,6 +37,8 @@ pub(super) struct LimbCtl {
     posed_at: DVec,
     /// The limb's external wrenches for its RNEA: zero but on the tip body.
     fext: Vec<Force>,
+    /// The feed-forward torques of the last evaluation that computed them \[N·m\].
+    tau_ff: Vec7,
 }
 
 /// What one limb's derivative reads of the whole body.
@@ -94,6 +96,7 @@ impl LimbCtl {
             a7: DVec::zeros(7),
             posed_at: DVec::from_element(7, Real::NAN),
             fext: vec![Force::zero(); nb],
+            tau_ff: Vec7::zeros(),
         }
     }
 
@@ -133,13 +136,16 @@ impl LimbCtl {
         }
     }
 
-    /// This limb's part of ẋ and of τ at x; with `out`, its outputs too.
+    /// This limb's part of ẋ and of τ at x; with `hold_feed_forward`, the inverse-dynamics
+    /// feed-forward of the last evaluation that computed it (`Stage::LaterHeldFeedForward`);
+    /// with `out`, its outputs too.
     pub fn derivative(
         &mut self,
         env: &LimbEnv<'_>,
         x: &DVec,
         xd: &mut DVec,
         tau: &mut DVec,
+        hold_feed_forward: bool,
         out: Option<(&mut HumanOutputs, usize)>,
     ) -> Result<(), HumanError> {
         let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
@@ -201,29 +207,32 @@ impl LimbCtl {
             vm[j] = env.v[d];
         }
         // Inverse-dynamics feed-forward on the limb's own model.
-        for j in 0..7 {
-            self.q7[j] = qref[j];
-            self.v7[j] = qdref[j];
-            self.a7[j] = qddref[j];
+        if !hold_feed_forward {
+            for j in 0..7 {
+                self.q7[j] = qref[j];
+                self.v7[j] = qdref[j];
+                self.a7[j] = qddref[j];
+            }
+            // The forward pass first: the tip's reference pose, which expresses the filtered tip
+            // wrench on the tip body, comes from its poses (limb base at identity; RNEA's torques
+            // do not depend on the base's pose, only on its motion).
+            // The poses are at q_ik, which the IK changes at most once per step: kept from the last
+            // stage while it holds.
+            let base_at_identity = BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f };
+            if self.posed_at.as_slice() == self.q7.as_slice() {
+                algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
+            } else {
+                algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
+                self.posed_at.copy_from(&self.q7);
+            }
+            let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
+            let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
+            let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);
+            self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
+            let tau_i = algo::rnea::rnea_backward(&self.sub.model, &mut self.sub_data, Some(&self.fext));
+            self.tau_ff = Vec7::from_fn(|j, _| tau_i[j]);
         }
-        // The forward pass first: the tip's reference pose, which expresses the filtered tip
-        // wrench on the tip body, comes from its poses (limb base at identity; RNEA's torques
-        // do not depend on the base's pose, only on its motion).
-        // The poses are at q_ik, which the IK changes at most once per step: kept from the last
-        // stage while it holds.
-        let base_at_identity = BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f };
-        if self.posed_at.as_slice() == self.q7.as_slice() {
-            algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
-        } else {
-            algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
-            self.posed_at.copy_from(&self.q7);
-        }
-        let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
-        let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
-        let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);
-        self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
-        let tau_i = algo::rnea::rnea_backward(&self.sub.model, &mut self.sub_data, Some(&self.fext));
-        let tau_i = Vec7::from_fn(|j, _| tau_i[j]);
+        let tau_i = self.tau_ff;
         // PD and adaptive PD.
         let e = qref - qm;
         let ed = qdref - vm;

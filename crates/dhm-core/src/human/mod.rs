@@ -32,7 +32,8 @@
 //!      algebraic loop base motion → τ → q̈ without iterating);
 //!    - each limb: PT1 rates of its base pose, twist, acceleration (gravity folded in) and of
 //!      the wrench at its tip; reference filter rates; τ_I from RNEA on the limb's own model at
-//!      (q_ref, q̇_ref, q̈_ref) with the filtered base motion and tip wrench; τ_PD, τ_aPD and
+//!      (q_ref, q̇_ref, q̈_ref) with the filtered base motion and tip wrench (Heun evaluates it
+//!      once per step and holds it over its second stage); τ_PD, τ_aPD and
 //!      K̇_a, Ḋ_a from [`crate::control::adaptive_terms`]; τ limited per joint and direction ×
 //!      strength; a saturated joint stops learning and only forgets
 //!      ([`crate::control::freeze_learning`]);
@@ -371,7 +372,7 @@ impl Human {
         let nv = self.layout.nv;
         let (pt1, reference) = (std::mem::take(&mut self.pt1_ranges), std::mem::take(&mut self.reference_filters));
         let filters = integrate::LinearFilters { pt1: &pt1, t: self.params.reaction_time_s, reference: &reference, omega: self.params.reference_filter_rad_s };
-        let result = self.integrator.advance(dt, nv, &filters, &mut x, &mut stages, |x, xd, first| self.derivative(x, xd, &stage, first));
+        let result = self.integrator.advance(dt, nv, &filters, &mut x, &mut stages, |x, xd, at| self.derivative(x, xd, &stage, at));
         (self.pt1_ranges, self.reference_filters) = (pt1, reference);
         let x0 = &stages.x0;
         let outcome = match result {
