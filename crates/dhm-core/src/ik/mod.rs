@@ -57,7 +57,7 @@ pub use settings::{IkSettings, QpBackend};
 pub use stm::{StmAngles, StmVariant};
 pub use types::{IkError, IkResult, IkStatus, IkTarget, IterationQp, MAX_TARGET_DISTANCE_M};
 
-use crate::algo::{forward_kinematics, frame_jacobian, ReferenceFrame};
+use crate::algo::forward_kinematics;
 use crate::anthropometry::Limb;
 use crate::error::DimError;
 use crate::math::{DVec, Real, UnitQuat, Vec3};
@@ -109,8 +109,11 @@ struct Kinematics {
 struct Goal {
     position: Vec3,
     orientation: UnitQuat,
-    /// Natural posture of the shoulder/elbow (arms; NaN entries = no target).
-    posture: Vec7,
+    /// The humeral rotation q\[2\] the call started from (the STM's fallback for the posture).
+    rot_fallback: Real,
+    /// Natural posture of the shoulder/elbow (arms; NaN entries = no target), computed when the
+    /// first iteration needs it: a call that converges at its start needs none.
+    posture: Option<Vec7>,
 }
 
 /// The IK solver of one limb, with its preallocated workspace.
@@ -312,13 +315,17 @@ impl LimbIk {
         (self.tip_pose(), self.origin(3), self.origin(5))
     }
 
-    /// Position Jacobian (3×7, base axes) of a point `p` moving with the body of DOF `last`.
-    fn point_jacobian(&self, p: &Vec3, last: usize) -> SMatrix<Real, 3, 7> {
+    /// The joint axes in base axes at the q of `data` (the angular Jacobian's columns).
+    fn axes_in_base(&self) -> [Vec3; 7] {
+        std::array::from_fn(|k| self.data.world_from_body[self.dof_body[k].0].rotation * self.axes[k])
+    }
+
+    /// Position Jacobian (3×7, base axes) of a point `p` moving with the body of DOF `last`,
+    /// given [`axes_in_base`](Self::axes_in_base).
+    fn point_jacobian(&self, axes_in_base: &[Vec3; 7], p: &Vec3, last: usize) -> SMatrix<Real, 3, 7> {
         let mut j = SMatrix::<Real, 3, 7>::zeros();
-        for k in 0..=last {
-            let x = &self.data.world_from_body[self.dof_body[k].0];
-            let w = x.rotation * self.axes[k];
-            j.set_column(k, &w.cross(&(p - x.translation)));
+        for (k, w) in axes_in_base.iter().enumerate().take(last + 1) {
+            j.set_column(k, &w.cross(&(p - self.origin(k))));
         }
         j
     }
@@ -411,13 +418,15 @@ impl LimbIk {
         Eval { e_pos, e_or, quat, pos_err: e_pos.norm(), or_err: quat.angle_to(&goal.orientation), collision }
     }
 
-    /// Builds the QP of one iteration at `q` (`ev` evaluated at `q`).
-    fn build_qp(&mut self, q: &Vec7, ev: &Eval, goal: &Goal, with_posture: bool) -> IterationQp {
+    /// Builds the QP of one iteration at `q` (`ev` evaluated at `q`; `posture`: the goal's).
+    fn build_qp(&mut self, q: &Vec7, ev: &Eval, posture: &Vec7, with_posture: bool) -> IterationQp {
         self.fk(q);
         let s = &self.settings;
-        let jac = frame_jacobian(&self.model, &mut self.data, self.tip, ReferenceFrame::LocalWorldAligned);
-        let j_ang: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(0, 0).into_owned();
-        let j_pos: SMatrix<Real, 3, 7> = jac.fixed_view::<3, 7>(3, 0).into_owned();
+        // The tip's Jacobian (frame_jacobian's, LocalWorldAligned) from the axes the collision
+        // rows' point Jacobians share.
+        let axes = self.axes_in_base();
+        let j_ang = SMatrix::<Real, 3, 7>::from_columns(&axes);
+        let j_pos = self.point_jacobian(&axes, &self.tip_pose().translation, 6);
         let (v, w) = (ev.quat.imag(), ev.quat.w);
         let mut m = SMatrix::<Real, 4, 3>::zeros();
         m.fixed_view_mut::<3, 3>(0, 0).copy_from(&((nalgebra::Matrix3::identity() * w - crate::math::skew(&v)) * 0.5));
@@ -431,8 +440,8 @@ impl LimbIk {
         let mut g = Vec7::zeros();
         if self.kind.is_arm() {
             for k in 0..7 {
-                if goal.posture[k].is_finite() {
-                    g[k] = goal.posture[k] - q[k];
+                if posture[k].is_finite() {
+                    g[k] = posture[k] - q[k];
                 }
             }
         } else {
@@ -448,8 +457,8 @@ impl LimbIk {
             let act = s.collision_activation_distance;
             let margin = s.collision_margin;
             let (pe, pw) = (self.origin(3), self.origin(5));
-            let je = self.point_jacobian(&pe, 3);
-            let jw = self.point_jacobian(&pw, 5);
+            let je = self.point_jacobian(&axes, &pe, 3);
+            let jw = self.point_jacobian(&axes, &pw, 5);
             if d < act {
                 let jc = je * (1.0 - t) + jw * t;
                 rows[0] = LinearRow { a: -(jc.transpose() * n), b: (d - margin).max(0.0) };
@@ -469,7 +478,8 @@ impl LimbIk {
             // With D = diag(free) (0 or 1), D X D keeps the entries of X in free rows and
             // columns and zeroes the others: a mask rather than two matrix products.
             let free: [bool; 7] = std::array::from_fn(|i| q[i] > self.q_min[i] + 1e-9 && q[i] < self.q_max[i] - 1e-9);
-            let mask = |x: Mat7| Mat7::from_fn(|i, j| if free[i] && free[j] { x[(i, j)] } else { 0.0 });
+            let all_free = free.iter().all(|&f| f);
+            let mask = |x: Mat7| if all_free { x } else { Mat7::from_fn(|i, j| if free[i] && free[j] { x[(i, j)] } else { 0.0 }) };
             let p = match (mask(a) + Mat7::identity() * (mu * mu)).cholesky() {
                 Some(c) => mask(c.inverse()) * (mu * mu),
                 None => Mat7::zeros(),
@@ -506,15 +516,20 @@ impl LimbIk {
     /// checking other QP backends).
     pub fn iteration_qp(&mut self, target: &IkTarget, q: &[Real]) -> Result<IterationQp, IkError> {
         let q = self.checked_q(q)?;
-        let goal = self.goal(target, &q)?;
+        let mut goal = self.goal(target, &q)?;
         let ev = self.evaluate(&q, &goal);
-        Ok(self.build_qp(&q, &ev, &goal, true))
+        let posture = self.posture(&mut goal);
+        Ok(self.build_qp(&q, &ev, &posture, true))
     }
 
     fn goal(&self, target: &IkTarget, q: &Vec7) -> Result<Goal, IkError> {
         let (position, orientation) = self.validate_target(target)?;
-        let posture = self.arm_posture(&position, &orientation, q[2]).unwrap_or(Vec7::repeat(NONE_POSTURE));
-        Ok(Goal { position, orientation, posture })
+        Ok(Goal { position, orientation, rot_fallback: q[2], posture: None })
+    }
+
+    /// The goal's natural posture, computed at the first call.
+    fn posture(&self, goal: &mut Goal) -> Vec7 {
+        *goal.posture.get_or_insert_with(|| self.arm_posture(&goal.position, &goal.orientation, goal.rot_fallback).unwrap_or(Vec7::repeat(NONE_POSTURE)))
     }
 
     /// Solves for `target` (tip pose in the **limb base frame**), starting from `q_start`
@@ -525,7 +540,7 @@ impl LimbIk {
             Some(qs) => self.checked_q(qs)?,
             None => self.q_ref,
         };
-        let goal = self.goal(target, &q)?;
+        let mut goal = self.goal(target, &q)?;
         let s = self.settings.clone();
         let w1 = s.position_weight;
         let w2 = s.orientation_weight;
@@ -588,7 +603,8 @@ impl LimbIk {
                 // A call that stalled once (and was polishing) ends as a stall does.
                 break (if polishing { IkStatus::OutOfReach } else { status }, bq, bev);
             }
-            let qp = self.build_qp(&q, &ev, &goal, !polishing);
+            let posture = self.posture(&mut goal);
+            let qp = self.build_qp(&q, &ev, &posture, !polishing);
             had_posture = qp.has_posture;
             let (dq, it) = match &mut self.backend {
                 Backend::Clarabel(b) => (b.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows)?, b.last_iterations()),

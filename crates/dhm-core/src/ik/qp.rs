@@ -14,7 +14,7 @@
 use crate::math::Real;
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Cholesky, Const, SMatrix, SVector};
 use thiserror::Error;
 
 /// Number of variables (joints of a limb).
@@ -181,7 +181,10 @@ impl BoxQp for ClarabelQp {
 /// the extra rows, started at the feasible point x = 0 (requires `lo ≤ 0 ≤ hi`, `b ≥ 0`).
 /// Each working-set step solves the free variables' part of the KKT system by Cholesky (H is
 /// positive definite) and a Schur complement for the working rows; the padded 14×14 KKT system
-/// by LU on the stack is the fallback where that fails.
+/// by LU on the stack is the fallback where that fails. The Cholesky factor depends only on
+/// which variables are at a working bound, so it is kept while those stay the same (the
+/// multipliers after a full step, a row joining the working set); and at a minimiser of an
+/// empty working set there are no multipliers to check, so the solve ends there without one.
 #[derive(Clone, Debug, Default)]
 pub struct ActiveSetQp {
     iterations: u32,
@@ -217,19 +220,33 @@ impl ActiveSetQp {
     /// with the working rows through the Schur complement `A H_FF⁻¹ Aᵀ` (at most
     /// [`MAX_ROWS`]²); then μ of the bound on variable j is `−(H p + g + Aᵀμ_rows)_j / a_j`
     /// (a_j = ±1).
-    fn reduced_step(h: &Mat7, g: &Vec7, work: &[usize], rows: &[LinearRow; MAX_ROWS]) -> Option<(Vec7, [Real; N])> {
-        let mut hr = *h;
+    ///
+    /// `factor`: the Cholesky factor of the last call and the variables it fixed, reused if the
+    /// same ones are fixed now.
+    fn reduced_step(
+        h: &Mat7,
+        g: &Vec7,
+        work: &[usize],
+        rows: &[LinearRow; MAX_ROWS],
+        factor: &mut Option<([bool; N], Cholesky<Real, Const<N>>)>,
+    ) -> Option<(Vec7, [Real; N])> {
         let mut rhs = -g;
         let mut fixed = [false; N];
         for &c in work.iter().filter(|&&c| c < 2 * N) {
             let j = c % N;
             fixed[j] = true;
-            hr.row_mut(j).fill(0.0);
-            hr.column_mut(j).fill(0.0);
-            hr[(j, j)] = 1.0;
             rhs[j] = 0.0;
         }
-        let chol = hr.cholesky()?;
+        if factor.as_ref().is_none_or(|(f, _)| *f != fixed) {
+            let mut hr = *h;
+            for j in (0..N).filter(|&j| fixed[j]) {
+                hr.row_mut(j).fill(0.0);
+                hr.column_mut(j).fill(0.0);
+                hr[(j, j)] = 1.0;
+            }
+            *factor = Some((fixed, hr.cholesky()?));
+        }
+        let chol = &factor.as_ref()?.1;
         let free = |a: &Vec7| Vec7::from_fn(|j, _| if fixed[j] { 0.0 } else { a[j] });
         // The working rows (their slots in `work`) and their free parts.
         let mut slots = [0usize; MAX_ROWS];
@@ -263,8 +280,13 @@ impl ActiveSetQp {
             p -= y[k] * mu_rows[k];
             r += rows[work[slots[k]] - 2 * N].a * mu_rows[k];
         }
-        let r = h * p + g + r;
         let mut mu = [0.0; N];
+        if nr == work.len() {
+            // No working bound: the residual below is not needed.
+            mu[..nr].copy_from_slice(&mu_rows[..nr]);
+            return Some((p, mu));
+        }
+        let r = h * p + g + r;
         for (s, &c) in work.iter().enumerate() {
             mu[s] = if c < N {
                 -r[c]
@@ -318,10 +340,17 @@ impl ActiveSetQp {
             if is_active {
                 continue;
             }
-            let (a, b) = Self::constraint(c, lo, hi, rows);
-            let ap = a.dot(p);
+            // aᵀp and b − aᵀx; for a bound (a = ±e_j) the dot products are the entries.
+            let (ap, slack) = if c < N {
+                (p[c], hi[c] - x[c])
+            } else if c < 2 * N {
+                (-p[c - N], -lo[c - N] - -x[c - N])
+            } else {
+                let r = &rows[c - 2 * N];
+                (r.a.dot(p), r.b - r.a.dot(x))
+            };
             if ap > 1e-14 {
-                let t = ((b - a.dot(x)) / ap).max(0.0);
+                let t = (slack / ap).max(0.0);
                 if t < alpha {
                     alpha = t;
                     blocking = Some(c);
@@ -356,16 +385,30 @@ impl BoxQp for ActiveSetQp {
         let mut work = [usize::MAX; N];
         let mut nw = 0usize;
         let mut active = [false; NC];
-        for c in 0..NC {
-            let (a, b) = Self::constraint(c, lo, hi, rows);
-            if a.dot(&x) > b + 1e-12 {
-                return Err(fail("infeasible start (need lo <= 0 <= hi, b >= 0)"));
+        // Feasibility of x = 0: aᵀx = 0 for every constraint.
+        let rhs = |c: usize| {
+            if c < N {
+                hi[c]
+            } else if c < 2 * N {
+                -lo[c - N]
+            } else {
+                rows[c - 2 * N].b
             }
+        };
+        if (0..NC).any(|c| 0.0 > rhs(c) + 1e-12) {
+            return Err(fail("infeasible start (need lo <= 0 <= hi, b >= 0)"));
         }
+        let mut factor = None;
         let mut at_min = false;
         for it in 0..200u32 {
+            if at_min && nw == 0 {
+                // The unconstrained minimiser (a full step from an empty working set): no
+                // multipliers to check.
+                self.iterations = it + 1;
+                return Ok(x);
+            }
             let g = h * x + f;
-            let (p, mu) = match Self::reduced_step(&h, &g, &work[..nw], rows) {
+            let (p, mu) = match Self::reduced_step(&h, &g, &work[..nw], rows, &mut factor) {
                 Some(pm) => pm,
                 None => Self::kkt_step(&h, &g, &work[..nw], lo, hi, rows).ok_or_else(|| fail("singular KKT system"))?,
             };
