@@ -292,6 +292,57 @@ fn box_distance(b: &TorsoPrism, p: &Vec3) -> Real {
     outside + d.max().min(0.0)
 }
 
+/// The segment's distance to the box by brute force: a grid along the segment, then a ternary
+/// search in the cells either side of the best grid point (the distance is convex along it).
+fn brute_segment_distance(b: &TorsoPrism, p: &Vec3, q: &Vec3) -> Real {
+    let f = |t: Real| box_distance(b, &(p + (q - p) * t));
+    let m = 2000;
+    let k = (0..=m).min_by(|&i, &j| f(i as Real / m as Real).total_cmp(&f(j as Real / m as Real))).unwrap();
+    let (mut lo, mut hi) = (((k as Real - 1.0) / m as Real).max(0.0), ((k as Real + 1.0) / m as Real).min(1.0));
+    for _ in 0..100 {
+        let (t1, t2) = (lo + (hi - lo) / 3.0, hi - (hi - lo) / 3.0);
+        if f(t1) <= f(t2) {
+            hi = t2;
+        } else {
+            lo = t1;
+        }
+    }
+    f(0.5 * (lo + hi)).min(f(k as Real / m as Real))
+}
+
+/// The closed-form segment–box distance against brute force, on random segments around the
+/// torso: general ones, parallel to a face or an axis, in a face's plane, degenerate (a point),
+/// inside, and crossing the box.
+#[test]
+fn segment_distance_matches_brute_force() {
+    let b = TorsoPrism::default_for(dhm_core::Limb::RightArm);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+    let around = |rng: &mut rand_chacha::ChaCha8Rng, s: Real| b.centre + Vec3::from_fn(|i, _| s * rng.random_range(-1.0..1.0) * (b.half_extents[i] + 0.3));
+    let mut worst: Real = 0.0;
+    for k in 0..3000 {
+        let (mut p, mut q) = (around(&mut rng, 1.0), around(&mut rng, 1.0));
+        let i = (k / 8) % 3;
+        match k % 8 {
+            1 => q[i] = p[i],
+            2 => q = p,
+            3 => (q[i], q[(i + 1) % 3]) = (p[i], p[(i + 1) % 3]),
+            4 => (p[i], q[i]) = (b.centre[i] + b.half_extents[i], b.centre[i] + b.half_extents[i]),
+            5 => (p, q) = (around(&mut rng, 0.2), around(&mut rng, 0.2)),
+            6 => (p[i], q[i]) = (b.centre[i] - b.half_extents[i], b.centre[i] + b.half_extents[i] + 0.01),
+            _ => {}
+        }
+        let (d, t, n) = b.segment_distance(&p, &q);
+        let reference = brute_segment_distance(&b, &p, &q);
+        let c = p + (q - p) * t;
+        assert!((0.0..=1.0).contains(&t), "segment {k}: t = {t}");
+        assert!((d - box_distance(&b, &c)).abs() < 1e-15, "segment {k}: distance {d} is not the closest point's");
+        assert_eq!((d, n), b.signed_distance(&c), "segment {k}: gradient");
+        assert!((d - reference).abs() < 1e-12, "segment {k} {p:?} → {q:?}: {d} (t = {t}), brute force {reference}");
+        worst = worst.max((d - reference).abs());
+    }
+    println!("segment distance: worst difference to brute force {worst:.1e} m");
+}
+
 fn forearm_distance(ik: &mut LimbIk, q: &Vec7, b: &TorsoPrism) -> Real {
     let (_, e, w) = ik.forward(q);
     (0..=50).map(|i| box_distance(b, &(e + (w - e) * (i as Real / 50.0)))).fold(Real::INFINITY, Real::min)

@@ -2,10 +2,10 @@
 //! the elbow → wrist segment to it.
 //!
 //! Written by hand rather than with parry3d-f64: one box and one segment need a 15-line
-//! point–box signed distance and a golden-section search along the segment (the signed distance
-//! to a convex set is convex, so the search finds the global minimum), with no new dependency
-//! and nothing allocated. The distance is signed (negative inside), which a penetration query
-//! would otherwise need separately, and its gradient gives the QP's linear constraint row.
+//! point–box signed distance and its minimum along the segment in closed form (piecewise, see
+//! [`TorsoPrism::segment_distance`]), with no new dependency and nothing allocated. The
+//! distance is signed (negative inside), which a penetration query would otherwise need
+//! separately, and its gradient gives the QP's linear constraint row.
 
 use crate::anthropometry::Limb;
 use crate::math::{Real, Vec3};
@@ -63,37 +63,87 @@ impl TorsoPrism {
 
     /// Minimum signed distance of the segment a → b to the box: `(distance, t, gradient)` with
     /// the closest point a + t (b − a).
+    ///
+    /// In closed form, exact to round-off: along the segment, r(t) = a + t (b − a) − centre has
+    /// components linear in t, so between the breakpoints where a component crosses 0 or
+    /// ±half_extent each |rᵢ| − hᵢ is linear (αᵢ + βᵢ t) and of fixed sign. On such a piece the
+    /// signed distance is √(Σ over the positive ones (αᵢ + βᵢ t)²) outside, minimal at
+    /// t = −Σαβ / Σβ² (clamped to the piece), or maxᵢ (αᵢ + βᵢ t) inside, minimal at an end or
+    /// where two lines cross. The distance is convex in t, so the pieces' minima fall and then
+    /// rise: the pieces are taken in order until one's is above the best so far by more than
+    /// round-off (1e-12 m; a piece a few ulp long, next to an end point on a face's plane, is
+    /// as likely above as below). A tie keeps the earlier (smaller) t.
     pub fn segment_distance(&self, a: &Vec3, b: &Vec3) -> (Real, Real, Vec3) {
-        let f = |t: Real| self.signed_distance(&(a + (b - a) * t)).0;
-        let g = 0.618_033_988_749_894_9;
-        let (mut lo, mut hi) = (0.0, 1.0);
-        let (mut x1, mut x2) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        let (mut f1, mut f2) = (f(x1), f(x2));
-        for _ in 0..40 {
-            if f1 <= f2 {
-                hi = x2;
-                x2 = x1;
-                f2 = f1;
-                x1 = hi - g * (hi - lo);
-                f1 = f(x1);
+        let (r0, d, h) = (a - self.centre, b - a, self.half_extents);
+        // The breakpoints in (0, 1), then t = 1, in increasing order.
+        let mut ends = [1.0; 10];
+        let mut n = 0;
+        for i in 0..3 {
+            if d[i] != 0.0 {
+                for v in [-h[i], 0.0, h[i]] {
+                    let t = (v - r0[i]) / d[i];
+                    if t > 0.0 && t < 1.0 {
+                        ends[n] = t;
+                        n += 1;
+                    }
+                }
+            }
+        }
+        let ends = &mut ends[..=n];
+        for i in 1..ends.len() {
+            let mut j = i;
+            while j > 0 && ends[j - 1] > ends[j] {
+                ends.swap(j - 1, j);
+                j -= 1;
+            }
+        }
+        // From the start point (what non-finite input returns).
+        let (d0, n0) = self.signed_distance(a);
+        let (mut best_t, mut best, mut best_n) = (0.0, d0, n0);
+        let mut lo = 0.0;
+        for &hi in ends.iter() {
+            // |rᵢ| − hᵢ = αᵢ + βᵢ t on the piece, with the signs at its middle.
+            let mid = 0.5 * (lo + hi);
+            let sign = (r0 + d * mid).map(|v| if v >= 0.0 { 1.0 } else { -1.0 });
+            let alpha = r0.component_mul(&sign) - h;
+            let beta = d.component_mul(&sign);
+            let outside = (alpha + beta * mid).map(|v| v > 0.0);
+            let t = if outside.iter().any(|&o| o) {
+                let (mut num, mut den) = (0.0, 0.0);
+                for i in (0..3).filter(|&i| outside[i]) {
+                    num -= alpha[i] * beta[i];
+                    den += beta[i] * beta[i];
+                }
+                if den > 0.0 {
+                    (num / den).clamp(lo, hi)
+                } else {
+                    lo
+                }
             } else {
-                lo = x1;
-                x1 = x2;
-                f1 = f2;
-                x2 = lo + g * (hi - lo);
-                f2 = f(x2);
+                let inside = |t: Real| (alpha + beta * t).max();
+                let mut piece = (lo, inside(lo));
+                for (i, j) in [(0, 1), (0, 2), (1, 2)] {
+                    let slope = beta[i] - beta[j];
+                    if slope != 0.0 {
+                        let t = (alpha[j] - alpha[i]) / slope;
+                        if t > lo && t < hi && inside(t) < piece.1 {
+                            piece = (t, inside(t));
+                        }
+                    }
+                }
+                if inside(hi) < piece.1 {
+                    piece.0 = hi;
+                }
+                piece.0
+            };
+            let (v, n) = self.signed_distance(&(a + d * t));
+            if v < best {
+                (best_t, best, best_n) = (t, v, n);
+            } else if v > best + 1e-12 {
+                break;
             }
+            lo = hi;
         }
-        // Compare with the end points (the minimum may sit exactly there).
-        let mut best = (0.5 * (lo + hi), 0.0);
-        best.1 = f(best.0);
-        for t in [0.0, 1.0] {
-            let d = f(t);
-            if d < best.1 {
-                best = (t, d);
-            }
-        }
-        let (d, n) = self.signed_distance(&(a + (b - a) * best.0));
-        (d, best.0, n)
+        (best, best_t, best_n)
     }
 }
