@@ -3,10 +3,17 @@
 //! `parent_from_body = parent_from_joint · Rot(axis, q)`, `world_from_body = world_from_parent ·
 //! parent_from_body`; `v_i = x_i⁻¹ v_λ + s q̇`, `a_i = x_i⁻¹ a_λ + s q̈ + v_i × s q̇`
 //! (RBDA eq. 3.23 / Table 5.1 forward pass). Inputs: q, q̇, q̈ of length nv.
+//!
+//! For a joint about a coordinate axis `±e_K` whose placement has no rotation (every joint of
+//! the built-in human), `parent_from_body` rotates in one coordinate plane
+//! (`crba::rotation_form`): the world pose, `x⁻¹` and the joint's terms then take the products
+//! of that plane only, the general products without their exact zeros (the same roundings; only
+//! the sign of an exact zero may differ).
 
+use super::crba::{rotation_form, JointRotation};
 use super::{axis_motion, check_q, check_v, joint_axis};
 use crate::error::DimError;
-use crate::math::{DVec, Mat3, Vec3};
+use crate::math::{DVec, Mat3, Real, Vec3};
 use crate::model::{BaseMotion, Body, Data, FrameId, Model};
 use crate::spatial::{Motion, SpatialTransform};
 
@@ -38,14 +45,47 @@ pub(crate) fn joint_transform(placement: &SpatialTransform, axis: Option<&Vec3>,
 /// `world_from_body[i]`. The forward pass shared by FK, RNEA and ABA.
 #[inline]
 pub(crate) fn update_body_pose(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> SpatialTransform {
+    pose_body(data, base, i, b, q).0
+}
+
+/// [`update_body_pose`], also returning the form of the joint's rotation ([`rotation_form`]):
+/// for a rotation about a coordinate axis, `world_from_parent · parent_from_body` takes column K
+/// of the parent's rotation as it is and the other two columns from two products each (the
+/// same roundings as the 3×3 product's: only its exact zeros left out).
+#[inline]
+pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> (SpatialTransform, JointRotation) {
+    let axis = joint_axis(&b.joint.kind);
     let qi = b.dof.map_or(0.0, |d| q[d]);
-    let x = joint_transform(&b.joint.parent_from_joint, joint_axis(&b.joint.kind), qi);
+    let x = joint_transform(&b.joint.parent_from_joint, axis, qi);
+    let form = rotation_form(axis, &x.rotation);
     data.parent_from_body[i] = x;
-    data.world_from_body[i] = match b.parent {
-        Some(p) => data.world_from_body[p.0] * x,
-        None => base.world_from_base * x,
+    let world_from_parent = match b.parent {
+        Some(p) => &data.world_from_body[p.0],
+        None => &base.world_from_base,
     };
-    x
+    data.world_from_body[i] = match form {
+        JointRotation::AboutX => compose_about::<0>(world_from_parent, &x),
+        JointRotation::AboutY => compose_about::<1>(world_from_parent, &x),
+        JointRotation::AboutZ => compose_about::<2>(world_from_parent, &x),
+        JointRotation::General => world_from_parent * &x,
+    };
+    (x, form)
+}
+
+/// `a_from_b · b_from_c` for `b_from_c` rotating about coordinate axis K (row and column K of
+/// its rotation those of the identity).
+#[inline]
+fn compose_about<const K: usize>(a_from_b: &SpatialTransform, b_from_c: &SpatialTransform) -> SpatialTransform {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let (ra, rb) = (&a_from_b.rotation, &b_from_c.rotation);
+    let mut rotation = *ra;
+    for c in [i, j] {
+        let (bi, bj) = (rb[(i, c)], rb[(j, c)]);
+        for r in 0..3 {
+            rotation[(r, c)] = ra[(r, i)] * bi + ra[(r, j)] * bj;
+        }
+    }
+    SpatialTransform { rotation, translation: ra * b_from_c.translation + a_from_b.translation }
 }
 
 /// Poses: fills `data.parent_from_body`, `data.world_from_body`.
@@ -70,8 +110,9 @@ pub fn forward_kinematics_vel(model: &Model, data: &mut Data, base: &BaseMotion,
 /// `a.linear + a.angular × p + v.angular × (v.linear + v.angular × p)` (body frame).
 pub fn forward_kinematics_acc(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec) -> Result<(), DimError> {
     check_v(model, "a", a)?;
-    forward_kinematics_vel(model, data, base, q, v)?;
-    accelerations(model, data, base, v, a);
+    check_v(model, "v", v)?;
+    forward_kinematics(model, data, base, q)?;
+    twists_and_accelerations(model, data, base, v, a);
     Ok(())
 }
 
@@ -80,38 +121,81 @@ pub fn forward_kinematics_acc(model: &Model, data: &mut Data, base: &BaseMotion,
 pub(crate) fn forward_kinematics_acc_on_poses(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) -> Result<(), DimError> {
     check_v(model, "v", v)?;
     check_v(model, "a", a)?;
-    twists(model, data, base, v);
-    accelerations(model, data, base, v, a);
+    twists_and_accelerations(model, data, base, v, a);
     Ok(())
 }
 
 /// `data.v` from the poses `data.parent_from_body`.
 fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
     for (i, b) in model.bodies().iter().enumerate() {
+        let axis = joint_axis(&b.joint.kind);
+        let x = &data.parent_from_body[i];
         let vp = match b.parent {
-            Some(p) => data.v[p.0],
-            None => base.velocity,
+            Some(p) => &data.v[p.0],
+            None => &base.velocity,
         };
-        let mut vi = data.parent_from_body[i].inv_act_motion(&vp);
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+        let mut vi = match rotation_form(axis, &x.rotation) {
+            JointRotation::AboutX => x.inv_act_motion_about::<0>(vp),
+            JointRotation::AboutY => x.inv_act_motion_about::<1>(vp),
+            JointRotation::AboutZ => x.inv_act_motion_about::<2>(vp),
+            JointRotation::General => x.inv_act_motion(vp),
+        };
+        if let (Some(d), Some(ax)) = (b.dof, axis) {
             vi.angular += ax * v[d];
         }
         data.v[i] = vi;
     }
 }
 
-/// `data.a` from the poses and twists.
-fn accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) {
+/// `data.v` and `data.a` from the poses `data.parent_from_body`, in one pass over the bodies.
+fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) {
     for (i, b) in model.bodies().iter().enumerate() {
-        let ap = match b.parent {
-            Some(p) => data.a[p.0],
-            None => base.acceleration,
+        let axis = joint_axis(&b.joint.kind);
+        let x = &data.parent_from_body[i];
+        let (vp, ap) = match b.parent {
+            Some(p) => (&data.v[p.0], &data.a[p.0]),
+            None => (&base.velocity, &base.acceleration),
         };
-        let mut ai = data.parent_from_body[i].inv_act_motion(&ap);
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            ai += axis_motion(ax, a[d]) + data.v[i].cross_motion(&axis_motion(ax, v[d]));
+        let form = rotation_form(axis, &x.rotation);
+        let (mut vi, mut ai) = match form {
+            JointRotation::AboutX => (x.inv_act_motion_about::<0>(vp), x.inv_act_motion_about::<0>(ap)),
+            JointRotation::AboutY => (x.inv_act_motion_about::<1>(vp), x.inv_act_motion_about::<1>(ap)),
+            JointRotation::AboutZ => (x.inv_act_motion_about::<2>(vp), x.inv_act_motion_about::<2>(ap)),
+            JointRotation::General => (x.inv_act_motion(vp), x.inv_act_motion(ap)),
+        };
+        if let (Some(d), Some(ax)) = (b.dof, axis) {
+            match form {
+                JointRotation::AboutX => add_joint_motion_about::<0>(&mut vi, &mut ai, ax[0], v[d], Some(a[d])),
+                JointRotation::AboutY => add_joint_motion_about::<1>(&mut vi, &mut ai, ax[1], v[d], Some(a[d])),
+                JointRotation::AboutZ => add_joint_motion_about::<2>(&mut vi, &mut ai, ax[2], v[d], Some(a[d])),
+                JointRotation::General => {
+                    vi.angular += ax * v[d];
+                    ai += axis_motion(ax, a[d]) + vi.cross_motion(&axis_motion(ax, v[d]));
+                }
+            }
         }
+        data.v[i] = vi;
         data.a[i] = ai;
+    }
+}
+
+/// The joint's terms of the forward pass, `vᵢ += s q̇` and `aᵢ += vᵢ ×ₘ s q̇ + s q̈` (`q̈` when
+/// given), for the axis `sign · e_K` of a joint whose rotation is about K: the general form's
+/// products without their exact zeros. Each component takes one term, so the roundings are
+/// those of the general form in either order of its terms (only the sign of an exact zero may
+/// differ).
+#[inline]
+pub(crate) fn add_joint_motion_about<const K: usize>(vi: &mut Motion, ai: &mut Motion, sign: Real, qd: Real, qdd: Option<Real>) {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+    let w = sign * qd;
+    vi.angular[K] += w;
+    // ω × (w e_K) = (ω_j w, −ω_i w) in components (i, j), 0 in K.
+    ai.angular[i] += vi.angular[j] * w;
+    ai.angular[j] -= vi.angular[i] * w;
+    ai.linear[i] += vi.linear[j] * w;
+    ai.linear[j] -= vi.linear[i] * w;
+    if let Some(qdd) = qdd {
+        ai.angular[K] += sign * qdd;
     }
 }
 

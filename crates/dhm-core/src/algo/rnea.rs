@@ -4,7 +4,14 @@
 //! Forward pass: body twists and accelerations (with the base's, gravity folded in); body
 //! forces `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ − fextᵢ`. Backward pass: `τᵢ = sᵢᵀ fᵢ`,
 //! `f_λ += x fᵢ`. Output: `data.tau`, length nv [N·m].
+//!
+//! The forward pass takes the planar forms of ABA (`algo::aba`): for a joint about a coordinate
+//! axis whose placement has no rotation, `x⁻¹` and the joint's terms touch one coordinate plane
+//! (the general products without their exact zeros, so the same roundings). A massless body
+//! (the intermediate bodies of a multi-axis joint) has `fᵢ = 0` without the products.
 
+use super::crba::{rotation_form, JointRotation};
+use super::kinematics::{add_joint_motion_about, pose_body};
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::DVec;
@@ -53,31 +60,43 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
     }
     for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
-        let x = match q {
-            Some(q) => super::kinematics::update_body_pose(data, base, i, b, q),
-            None => data.parent_from_body[i],
+        let (x, form) = match q {
+            Some(q) => pose_body(data, base, i, b, q),
+            None => (data.parent_from_body[i], rotation_form(ax, &data.parent_from_body[i].rotation)),
         };
         let (vp, ap) = match b.parent {
             Some(p) => (data.v[p.0], data.a[p.0]),
             None => (base.velocity, base.acceleration),
         };
-        let mut vi = x.inv_act_motion(&vp);
-        let mut ai = x.inv_act_motion(&ap);
+        let (mut vi, mut ai) = match form {
+            JointRotation::AboutX => (x.inv_act_motion_about::<0>(&vp), x.inv_act_motion_about::<0>(&ap)),
+            JointRotation::AboutY => (x.inv_act_motion_about::<1>(&vp), x.inv_act_motion_about::<1>(&ap)),
+            JointRotation::AboutZ => (x.inv_act_motion_about::<2>(&vp), x.inv_act_motion_about::<2>(&ap)),
+            JointRotation::General => (x.inv_act_motion(&vp), x.inv_act_motion(&ap)),
+        };
         if let (Some(d), Some(ax)) = (b.dof, ax) {
-            // s q̇ = [axis q̇; 0]: vᵢ += s q̇ and aᵢ += vᵢ ×ₘ s q̇ without the zero linear part's
-            // products.
-            let w = ax * v[d];
-            vi.angular += w;
-            ai.angular += vi.angular.cross(&w);
-            ai.linear += vi.linear.cross(&w);
-            if let Some(a) = a {
-                ai.angular += ax * a[d];
+            let qdd = a.map(|a| a[d]);
+            match form {
+                JointRotation::AboutX => add_joint_motion_about::<0>(&mut vi, &mut ai, ax[0], v[d], qdd),
+                JointRotation::AboutY => add_joint_motion_about::<1>(&mut vi, &mut ai, ax[1], v[d], qdd),
+                JointRotation::AboutZ => add_joint_motion_about::<2>(&mut vi, &mut ai, ax[2], v[d], qdd),
+                JointRotation::General => {
+                    // s q̇ = [axis q̇; 0]: vᵢ += s q̇ and aᵢ += vᵢ ×ₘ s q̇ without the zero linear
+                    // part's products.
+                    let w = ax * v[d];
+                    vi.angular += w;
+                    ai.angular += vi.angular.cross(&w);
+                    ai.linear += vi.linear.cross(&w);
+                    if let Some(qdd) = qdd {
+                        ai.angular += ax * qdd;
+                    }
+                }
             }
         }
         data.v[i] = vi;
         data.a[i] = ai;
         let inertia = &b.inertia;
-        data.f[i] = inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi));
+        data.f[i] = if inertia.is_massless() { Force::zero() } else { inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi)) };
     }
     Ok(())
 }

@@ -44,6 +44,12 @@ impl Inertia {
         d[axis.min(2)] = i_long;
         Self { mass: m, com, inertia_com: Mat3::from_diagonal(&d) }
     }
+    /// Whether mass and rotational inertia are both exactly zero (the intermediate bodies of
+    /// multi-axis joints): then `I v` is zero for every finite v.
+    #[inline]
+    pub(crate) fn is_massless(&self) -> bool {
+        self.mass == 0.0 && self.inertia_com == Mat3::zeros()
+    }
     /// The spatial momentum (or `I a`) of a motion: `I v` as a force.
     #[inline]
     pub fn mul_motion(&self, v: &Motion) -> Force {
