@@ -123,3 +123,121 @@ pub(crate) fn rnea_backward<'a>(model: &Model, data: &'a mut Data, fext: Option<
     }
     &data.tau
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::math::{skew, Mat6, Real, Vec3, Vec6};
+    use crate::model::JointKind;
+    use crate::spatial::{rotation_about, Motion, SpatialTransform};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn rand_vec(rng: &mut ChaCha8Rng, n: usize, s: Real) -> DVec {
+        DVec::from_fn(n, |_, _| rng.random_range(-s..s))
+    }
+    fn rand3(rng: &mut ChaCha8Rng, s: Real) -> Vec3 {
+        Vec3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s))
+    }
+
+    /// Featherstone's `crm(v)`: `[[ω]×, 0; [v]×, [ω]×]`.
+    fn crm(m: &Vec6) -> Mat6 {
+        let (w, v) = (skew(&Vec3::new(m[0], m[1], m[2])), skew(&Vec3::new(m[3], m[4], m[5])));
+        let mut x = Mat6::zeros();
+        x.fixed_view_mut::<3, 3>(0, 0).copy_from(&w);
+        x.fixed_view_mut::<3, 3>(3, 3).copy_from(&w);
+        x.fixed_view_mut::<3, 3>(3, 0).copy_from(&v);
+        x
+    }
+
+    /// RNEA in Featherstone's 6×6 matrix form (RBDA Table 5.1), with the joint transforms from
+    /// Rodrigues' 3×3 products: the twists, accelerations and torques, sharing no code with the
+    /// passes under test but the 6×6 matrices of transforms and inertias.
+    fn reference(model: &Model, base: &BaseMotion, [q, v, a]: [&DVec; 3], fext: &[Force]) -> (Vec<Vec6>, Vec<Vec6>, DVec) {
+        let bodies = model.bodies();
+        let (mut vs, mut as_, mut fs) = (Vec::<Vec6>::new(), Vec::<Vec6>::new(), Vec::<Vec6>::new());
+        let mut xs = Vec::new();
+        for b in bodies {
+            let p = &b.joint.parent_from_joint;
+            let (s, qi) = match (&b.joint.kind, b.dof) {
+                (JointKind::Revolute { axis }, Some(d)) => (Vec6::new(axis.x, axis.y, axis.z, 0.0, 0.0, 0.0), d),
+                _ => (Vec6::zeros(), usize::MAX),
+            };
+            let (qd, qdd, rot) = match qi {
+                usize::MAX => (0.0, 0.0, p.rotation),
+                d => (v[d], a[d], p.rotation * rotation_about(&s.fixed_rows::<3>(0).into(), q[d])),
+            };
+            let x = SpatialTransform::new(rot, p.translation);
+            let xup = x.inverse().motion_matrix();
+            let (vp, ap) = match b.parent {
+                Some(pa) => (vs[pa.0], as_[pa.0]),
+                None => (base.velocity.to_vec6(), base.acceleration.to_vec6()),
+            };
+            let vi = xup * vp + s * qd;
+            let ai = xup * ap + s * qdd + crm(&vi) * s * qd;
+            let ii = b.inertia.to_matrix();
+            fs.push(ii * ai - crm(&vi).transpose() * ii * vi - fext[fs.len()].to_vec6());
+            vs.push(vi);
+            as_.push(ai);
+            xs.push(x);
+        }
+        let mut tau = DVec::zeros(model.nv());
+        for i in (0..bodies.len()).rev() {
+            if let (JointKind::Revolute { axis }, Some(d)) = (&bodies[i].joint.kind, bodies[i].dof) {
+                tau[d] = Vec6::new(axis.x, axis.y, axis.z, 0.0, 0.0, 0.0).dot(&fs[i]);
+            }
+            if let Some(p) = bodies[i].parent {
+                let fp = xs[i].force_matrix() * fs[i];
+                fs[p.0] += fp;
+            }
+        }
+        (vs, as_, tau)
+    }
+
+    #[test]
+    fn rnea_and_the_kinematics_passes_match_the_matrix_form_on_planar_and_general_joints() {
+        // The human and the arm take the planar paths (coordinate axes, placements without
+        // rotation, massless intermediate bodies); the random trees the general ones.
+        let mut rng = ChaCha8Rng::seed_from_u64(21);
+        let mut models: Vec<Model> = (0..3).map(|s| crate::samples::random_tree(4 + 5 * s as usize, s)).collect();
+        models.push(crate::samples::arm7());
+        models.push(crate::HumanModel::builtin_male().unwrap().model);
+        for model in &models {
+            let n = model.nv();
+            let (q, v, a) = (rand_vec(&mut rng, n, 1.5), rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 3.0));
+            let base = BaseMotion {
+                world_from_base: SpatialTransform::new(rotation_about(&Vec3::new(0.3, -0.5, 0.8).normalize(), 0.7), rand3(&mut rng, 1.0)),
+                velocity: Motion::new(rand3(&mut rng, 1.0), rand3(&mut rng, 2.0)),
+                acceleration: Motion::new(rand3(&mut rng, 3.0), rand3(&mut rng, 10.0)),
+            };
+            let fext: Vec<Force> = (0..model.num_bodies()).map(|_| Force::new(rand3(&mut rng, 2.0), rand3(&mut rng, 20.0))).collect();
+            let (v_ref, a_ref, tau_ref) = reference(model, &base, [&q, &v, &a], &fext);
+            let close = |x: &Vec6, y: &Vec6| (x - y).amax() <= 1e-10 * (1.0 + y.amax());
+            let mut data = model.make_data();
+            let tau = rnea(model, &mut data, &base, &q, &v, &a, Some(&fext)).unwrap().clone();
+            let err = (&tau - &tau_ref).amax();
+            assert!(err <= 1e-10 * (1.0 + tau_ref.amax()), "{}: |τ − τ_ref| = {err:e}", model.name);
+            // The same torques on the poses the first call left.
+            rnea_forward_on_poses(model, &mut data, &base, &v, Some(&a)).unwrap();
+            assert_eq!(rnea_backward(model, &mut data, Some(&fext)), &tau, "{}", model.name);
+            let mut fk = model.make_data();
+            crate::algo::forward_kinematics_acc(model, &mut fk, &base, &q, &v, &a).unwrap();
+            let mut fk_vel = model.make_data();
+            crate::algo::forward_kinematics_vel(model, &mut fk_vel, &base, &q, &v).unwrap();
+            let mut world_from_body = Vec::<SpatialTransform>::new();
+            for (i, b) in model.bodies().iter().enumerate() {
+                for (what, d) in [("RNEA", &data), ("FK", &fk)] {
+                    assert!(close(&d.v[i].to_vec6(), &v_ref[i]), "{} body {i}: {what} twist", model.name);
+                    assert!(close(&d.a[i].to_vec6(), &a_ref[i]), "{} body {i}: {what} acceleration", model.name);
+                }
+                assert!(close(&fk_vel.v[i].to_vec6(), &v_ref[i]), "{} body {i}: FK twist", model.name);
+                let parent = b.parent.map_or(base.world_from_base, |p| world_from_body[p.0]);
+                let x = &fk.parent_from_body[i];
+                let expect = SpatialTransform::new(parent.rotation * x.rotation, parent.rotation * x.translation + parent.translation);
+                assert_eq!(fk.world_from_body[i], expect, "{} body {i}: world pose", model.name);
+                world_from_body.push(expect);
+            }
+        }
+    }
+}
