@@ -73,7 +73,8 @@ pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, 
 }
 
 /// `a_from_b · b_from_c` for `b_from_c` rotating about coordinate axis K (row and column K of
-/// its rotation those of the identity).
+/// its rotation those of the identity); when `b_from_c` has no translation (the intermediate
+/// bodies of a multi-axis joint), the translation is `a_from_b`'s.
 #[inline]
 fn compose_about<const K: usize>(a_from_b: &SpatialTransform, b_from_c: &SpatialTransform) -> SpatialTransform {
     let (i, j) = ((K + 1) % 3, (K + 2) % 3);
@@ -85,7 +86,9 @@ fn compose_about<const K: usize>(a_from_b: &SpatialTransform, b_from_c: &Spatial
             rotation[(r, c)] = ra[(r, i)] * bi + ra[(r, j)] * bj;
         }
     }
-    SpatialTransform { rotation, translation: ra * b_from_c.translation + a_from_b.translation }
+    let t = &b_from_c.translation;
+    let translation = if *t == Vec3::zeros() { a_from_b.translation } else { ra * t + a_from_b.translation };
+    SpatialTransform { rotation, translation }
 }
 
 /// Poses: fills `data.parent_from_body`, `data.world_from_body`.
