@@ -69,12 +69,19 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         let vi = data.v[i];
         let axis = joint_axis(&b.joint.kind);
         data.c[i] = match (b.dof, axis) {
-            (Some(d), Some(ax)) => vi.cross_motion(&Motion::new(ax * v[d], Vec3::zeros())),
+            (Some(d), Some(ax)) => velocity_product(&vi, ax, v[d]),
             _ => Motion::zero(),
         };
         data.aba_rotation[i] = rotation_form(axis, &data.parent_from_body[i].rotation);
-        data.ia[i] = b.inertia.to_matrix();
-        let mut pa = vi.cross_force(&b.inertia.mul_motion(&vi));
+        // A massless body (the intermediate bodies of a multi-axis joint) starts from zero: the
+        // products with its zero inertia left out (only the sign of an exact zero may differ).
+        let mut pa = if b.inertia.is_massless() {
+            data.ia[i] = Mat6::zeros();
+            Force::zero()
+        } else {
+            data.ia[i] = b.inertia.to_matrix();
+            vi.cross_force(&b.inertia.mul_motion(&vi))
+        };
         if let Some(fe) = fext {
             pa -= fe[i];
         }
@@ -149,6 +156,24 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         }
         data.a[i] = ai;
     }
+}
+
+/// `c = v × s q̇` for `s = [a; 0]`; for `a = ±e_K`, `w = a_K q̇` and in components (i, j) of both
+/// parts `(x_j w, −x_i w)`, 0 in K: the general cross product's products without its exact zeros
+/// (only the sign of an exact zero may differ).
+#[inline]
+fn velocity_product(vi: &Motion, a: &Vec3, qd: Real) -> Motion {
+    let Some(k) = coordinate_axis(a) else {
+        return vi.cross_motion(&Motion::new(a * qd, Vec3::zeros()));
+    };
+    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+    let w = a[k] * qd;
+    let mut c = Motion::zero();
+    c.angular[i] = vi.angular[j] * w;
+    c.angular[j] = -(vi.angular[i] * w);
+    c.linear[i] = vi.linear[j] * w;
+    c.linear[j] = -(vi.linear[i] * w);
+    c
 }
 
 /// `U = IA s`, `D = sᵀ U` and `u = τ − sᵀ pA` for `s = [a; 0]`: the angular columns of IA times
