@@ -81,12 +81,67 @@ pub fn adaptive_terms_within(g: &LimbGains, bounds: &AdaptiveBounds, e: &Vec7, e
     let tau_apd = k_a * e + d_a * ed;
     let track = e + ed * g.kappa;
     let gamma = g.a / (1.0 + g.b * track.norm());
-    // Learning and forgetting, row r scaled by Q_P[r] (Q_D[r]); parameter projection: an entry
-    // at its bound stops growing (forgetting still shrinks it).
-    let project = |rate: Real, m: Real, bound: Real| if m.abs() >= bound && rate * m > 0.0 { 0.0 } else { rate };
-    let k_a_rate = Mat7::from_fn(|r, c| project((track[r] * e[c] - k_a[(r, c)] * gamma) * g.q_p[r], k_a[(r, c)], bounds.k_a[(r, c)]));
-    let d_a_rate = Mat7::from_fn(|r, c| project((track[r] * ed[c] - d_a[(r, c)] * gamma) * g.q_d[r], d_a[(r, c)], bounds.d_a[(r, c)]));
+    let k_a_rate = Mat7::from_fn(|r, c| projected_rate(track[r] * e[c], k_a[(r, c)], gamma, g.q_p[r], bounds.k_a[(r, c)]));
+    let d_a_rate = Mat7::from_fn(|r, c| projected_rate(track[r] * ed[c], d_a[(r, c)], gamma, g.q_d[r], bounds.d_a[(r, c)]));
     AdaptiveTerms { tau_pd, tau_apd, k_a_rate, d_a_rate, gamma }
+}
+
+/// The rate of one entry `m` of K_a (D_a) in row r (eqs. 9, 10): learning `learn = ε_track[r] ε[c]`
+/// (`ε_track[r] ε̇[c]`) and forgetting, scaled by Q_P[r] (Q_D[r]); parameter projection: an entry
+/// at its bound stops growing (forgetting still shrinks it).
+#[inline(always)]
+fn projected_rate(learn: Real, m: Real, gamma: Real, q_r: Real, bound: Real) -> Real {
+    let rate = (learn - m * gamma) * q_r;
+    if m.abs() >= bound && rate * m > 0.0 {
+        0.0
+    } else {
+        rate
+    }
+}
+
+/// The torques and γ of [`adaptive_terms_within`], for a caller that holds K_a and D_a and their
+/// rates row-major (see [`adaptive_terms_row_major`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RowMajorTerms {
+    /// τ_PD [N·m].
+    pub tau_pd: Vec7,
+    /// τ_aPD [N·m].
+    pub tau_apd: Vec7,
+    /// γ [see eq. 11].
+    pub gamma: Real,
+}
+
+/// [`adaptive_terms_within`] on K_a and D_a stored row-major (`k_a[7 r + c] = K_a[r, c]`, the
+/// human's state layout), writing K̇_a and Ḋ_a row-major into `k_a_rate` and `d_a_rate`: the same
+/// operations in the same order (the products `K_a ε` summed over the columns left to right, as
+/// nalgebra's matrix-vector product does), so the same numbers bit for bit, without the transposed
+/// copies of the matrices and their rates.
+pub(crate) fn adaptive_terms_row_major(
+    g: &LimbGains,
+    bounds: &AdaptiveBounds,
+    e: &Vec7,
+    ed: &Vec7,
+    (k_a, d_a): (&[Real; 49], &[Real; 49]),
+    (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]),
+) -> RowMajorTerms {
+    let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
+    let track = e + ed * g.kappa;
+    let gamma = g.a / (1.0 + g.b * track.norm());
+    let mut tau_apd = Vec7::zeros();
+    for r in 0..7 {
+        let (k_row, d_row) = (&k_a[7 * r..7 * r + 7], &d_a[7 * r..7 * r + 7]);
+        let (mut k_e, mut d_ed) = (k_row[0] * e[0], d_row[0] * ed[0]);
+        for c in 1..7 {
+            k_e += k_row[c] * e[c];
+            d_ed += d_row[c] * ed[c];
+        }
+        tau_apd[r] = k_e + d_ed;
+        for c in 0..7 {
+            k_a_rate[7 * r + c] = projected_rate(track[r] * e[c], k_row[c], gamma, g.q_p[r], bounds.k_a[(r, c)]);
+            d_a_rate[7 * r + c] = projected_rate(track[r] * ed[c], d_row[c], gamma, g.q_d[r], bounds.d_a[(r, c)]);
+        }
+    }
+    RowMajorTerms { tau_pd, tau_apd, gamma }
 }
 
 /// Saturation-aware learning (anti-windup): for a joint whose torque is at its limit, the
@@ -99,6 +154,20 @@ pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: 
     for c in 0..7 {
         terms.k_a_rate[(j, c)] = -g.q_p[j] * terms.gamma * k_a[(j, c)];
         terms.d_a_rate[(j, c)] = -g.q_d[j] * terms.gamma * d_a[(j, c)];
+    }
+}
+
+/// [`freeze_learning`] on row-major K_a, D_a and their rates (see [`adaptive_terms_row_major`]).
+pub(crate) fn freeze_learning_row_major(
+    j: usize,
+    g: &LimbGains,
+    gamma: Real,
+    (k_a, d_a): (&[Real; 49], &[Real; 49]),
+    (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]),
+) {
+    for c in 0..7 {
+        k_a_rate[7 * j + c] = -g.q_p[j] * gamma * k_a[7 * j + c];
+        d_a_rate[7 * j + c] = -g.q_d[j] * gamma * d_a[7 * j + c];
     }
 }
 
@@ -179,6 +248,43 @@ mod tests {
         freeze_learning(&mut t, 2, &g, &ka, &Mat7::zeros());
         assert!(t.k_a_rate.row(2).iter().all(|&r| r < 0.0), "only forgetting on the saturated row");
         assert!(t.k_a_rate[(1, 0)] > 0.0, "other rows keep learning");
+    }
+
+    #[test]
+    fn the_row_major_law_gives_the_matrix_law_bit_for_bit() {
+        // Errors and matrices of mixed signs, some entries at their bounds (projection active),
+        // zeros (signed zeros in the products), and two saturated rows.
+        let g = LimbGains { max_ratio: 0.5, ..gains() };
+        let bounds = AdaptiveBounds::new(&g);
+        let wave = |i: usize, f: Real| (f * (i as Real + 1.0)).sin();
+        let e = Vec7::from_fn(|i, _| if i == 3 { 0.0 } else { 0.2 * wave(i, 1.3) });
+        let ed = Vec7::from_fn(|i, _| if i == 5 { -0.0 } else { 0.5 * wave(i, 2.1) });
+        let k_a = Mat7::from_fn(|r, c| if (r + c) % 5 == 0 { bounds.k_a[(r, c)] * wave(r, 0.7).signum() } else { 4.0 * wave(7 * r + c, 0.37) });
+        let d_a = Mat7::from_fn(|r, c| {
+            if r == 2 {
+                0.0
+            } else if (r * c) % 4 == 1 {
+                -bounds.d_a[(r, c)]
+            } else {
+                wave(7 * c + r, 0.53)
+            }
+        });
+        let mut want = adaptive_terms_within(&g, &bounds, &e, &ed, &k_a, &d_a);
+        let (k_rows, d_rows) = (k_a.transpose(), d_a.transpose());
+        let (k_rows, d_rows): (&[Real; 49], &[Real; 49]) = (k_rows.as_slice().try_into().unwrap(), d_rows.as_slice().try_into().unwrap());
+        let (mut k_rate, mut d_rate) = ([0.0; 49], [0.0; 49]);
+        let got = adaptive_terms_row_major(&g, &bounds, &e, &ed, (k_rows, d_rows), (&mut k_rate, &mut d_rate));
+        for j in [1, 4] {
+            freeze_learning(&mut want, j, &g, &k_a, &d_a);
+            freeze_learning_row_major(j, &g, got.gamma, (k_rows, d_rows), (&mut k_rate, &mut d_rate));
+        }
+        let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(got.tau_pd.as_slice()), bits(want.tau_pd.as_slice()));
+        assert_eq!(bits(got.tau_apd.as_slice()), bits(want.tau_apd.as_slice()));
+        assert_eq!(got.gamma.to_bits(), want.gamma.to_bits());
+        assert_eq!(bits(&k_rate), bits(want.k_a_rate.transpose().as_slice()));
+        assert_eq!(bits(&d_rate), bits(want.d_a_rate.transpose().as_slice()));
+        assert!(want.k_a_rate.iter().any(|&r| r == 0.0), "the projection is active somewhere");
     }
 
     #[test]

@@ -34,6 +34,21 @@ pub fn pt1_output(y: Real, u: Real, t_r: Real) -> Real {
     }
 }
 
+/// [`pt1_rate`] and [`pt1_output`] of `N` filters with one time constant `t_r` \[s\]: states
+/// `y`, inputs `u`, their rates into `rate` and their outputs into `out`.
+#[inline]
+pub(crate) fn pt1_rates_and_outputs<const N: usize>(y: &[Real; N], u: &[Real; N], t_r: Real, rate: &mut [Real; N], out: &mut [Real; N]) {
+    if t_r > 0.0 {
+        for i in 0..N {
+            rate[i] = (u[i] - y[i]) / t_r;
+        }
+        *out = *y;
+    } else {
+        *rate = [0.0; N];
+        *out = *u;
+    }
+}
+
 /// The input quaternion `u` (xyzw components) flipped into the hemisphere of the state `y`.
 #[inline]
 pub fn same_hemisphere(y: &Vector4<Real>, u: &Vector4<Real>) -> Vector4<Real> {
@@ -75,6 +90,19 @@ mod tests {
         assert!((y - (1.0 - (-1.0f64).exp())).abs() < 1e-3, "{y}");
         assert_eq!(pt1_output(0.3, 0.7, 0.0), 0.7);
         assert_eq!(pt1_rate(0.3, 0.7, 0.0), 0.0);
+    }
+
+    #[test]
+    fn a_block_of_pt1_filters_is_each_filter() {
+        let (y, u) = ([0.3, -0.2, 0.0], [0.7, 0.1, -0.5]);
+        for t_r in [0.1, 0.0] {
+            let (mut rate, mut out) = ([Real::NAN; 3], [Real::NAN; 3]);
+            pt1_rates_and_outputs(&y, &u, t_r, &mut rate, &mut out);
+            for i in 0..3 {
+                assert_eq!(rate[i].to_bits(), pt1_rate(y[i], u[i], t_r).to_bits());
+                assert_eq!(out[i].to_bits(), pt1_output(y[i], u[i], t_r).to_bits());
+            }
+        }
     }
 
     #[test]

@@ -7,7 +7,8 @@ use super::outputs::HumanOutputs;
 use super::HumanError;
 use crate::algo;
 use crate::anthropometry::LimbChain;
-use crate::control::{adaptive_terms_within, filter, freeze_learning, limit_torque, AdaptiveBounds, LimbGains};
+use crate::control::adaptive::{adaptive_terms_row_major, freeze_learning_row_major};
+use crate::control::{filter, limit_torque, AdaptiveBounds, LimbGains};
 use crate::ik::{IkError, IkResult, IkTarget, LimbIk};
 use crate::math::{DVec, Mat7, Real, Vec3, Vec7};
 use crate::model::{BaseMotion, BodyId, Data, SubModel};
@@ -153,7 +154,6 @@ impl LimbCtl {
         // Measured inputs: limb base motion and the wrench at the tip point.
         let bm = self.sub.base_motion(env.seat, env.data);
         let world_from_tip_body = env.data.world_from_body[self.tip_body_full.0];
-        let tip_pose = world_from_tip_body * self.tip_in_body;
         let wrench_body = env.fext[self.tip_body_full.0];
         // The wrench on the tip body, moved to the tip point, in limb base axes.
         let base_from_tipbody = bm.world_from_base.inverse() * world_from_tip_body;
@@ -170,18 +170,14 @@ impl LimbCtl {
         let u_tw = bm.velocity.to_vec6();
         let u_acc = bm.acceleration.to_vec6();
         let u_w = w_sensed.to_vec6();
-        let mut y = [0.0; LimbBlock::FILTERED];
         let mut u = [0.0; LimbBlock::FILTERED];
         u[0..3].copy_from_slice(u_pos.as_slice());
         u[3..7].copy_from_slice(u_quat.as_slice());
         u[7..13].copy_from_slice(u_tw.as_slice());
         u[13..19].copy_from_slice(u_acc.as_slice());
         u[19..25].copy_from_slice(u_w.as_slice());
-        let (xs, xds) = (&x.as_slice()[b.filtered()], &mut xd.as_mut_slice()[b.filtered()]);
-        for i in 0..LimbBlock::FILTERED {
-            xds[i] = filter::pt1_rate(xs[i], u[i], env.t_r);
-            y[i] = filter::pt1_output(xs[i], u[i], env.t_r);
-        }
+        let mut y = [0.0; LimbBlock::FILTERED];
+        filter::pt1_rates_and_outputs(entries(x, b.off), &u, env.t_r, entries_mut(xd, b.off), &mut y);
         let quat_f = filter::normalised(&Vector4::new(y[3], y[4], y[5], y[6]));
         let pose_f = SpatialTransform::from_quaternion(&quat_f, Vec3::new(y[0], y[1], y[2]));
         let tw_f = Motion::new(Vec3::new(y[7], y[8], y[9]), Vec3::new(y[10], y[11], y[12]));
@@ -189,30 +185,26 @@ impl LimbCtl {
         let w_f = Force::new(Vec3::new(y[19], y[20], y[21]), Vec3::new(y[22], y[23], y[24]));
         let base_f = BaseMotion { world_from_base: pose_f, velocity: tw_f, acceleration: acc_f };
         // Reference filter → q̇_ref, q̈_ref.
+        let (r, rd): (&[Real; 7], &[Real; 7]) = (entries(x, b.r()), entries(x, b.rd()));
         let mut qref = Vec7::zeros();
-        let mut qdref = Vec7::zeros();
+        let qdref = Vec7::from(*rd);
         let mut qddref = Vec7::zeros();
         let mut qm = Vec7::zeros();
         let mut vm = Vec7::zeros();
         for j in 0..7 {
             let d = self.chain.dofs[j];
-            let (r, rd) = (x[b.r() + j], x[b.rd() + j]);
-            let rdd = filter::reference_accel(r, rd, env.q_ik[d], env.w_r);
-            xd[b.r() + j] = rd;
-            xd[b.rd() + j] = rdd;
             qref[j] = env.q_ik[d];
-            qdref[j] = rd;
-            qddref[j] = rdd;
+            qddref[j] = filter::reference_accel(r[j], rd[j], qref[j], env.w_r);
             qm[j] = env.q[d];
             vm[j] = env.v[d];
         }
+        entries_mut::<7>(xd, b.r()).copy_from_slice(rd);
+        entries_mut::<7>(xd, b.rd()).copy_from_slice(qddref.as_slice());
         // Inverse-dynamics feed-forward on the limb's own model.
         if !hold_feed_forward {
-            for j in 0..7 {
-                self.q7[j] = qref[j];
-                self.v7[j] = qdref[j];
-                self.a7[j] = qddref[j];
-            }
+            self.q7.copy_from_slice(qref.as_slice());
+            self.v7.copy_from_slice(qdref.as_slice());
+            self.a7.copy_from_slice(qddref.as_slice());
             // The forward pass first: the tip's reference pose, which expresses the filtered tip
             // wrench on the tip body, comes from its poses (limb base at identity; RNEA's torques
             // do not depend on the base's pose, only on its motion).
@@ -230,28 +222,27 @@ impl LimbCtl {
             let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);
             self.fext[self.tip_body_sub.0] = base_from_tip_body_ref.inv_act_force(&w_about_base);
             let tau_i = algo::rnea::rnea_backward(&self.sub.model, &mut self.sub_data, Some(&self.fext));
-            self.tau_ff = Vec7::from_fn(|j, _| tau_i[j]);
+            self.tau_ff = tau_i.fixed_rows::<7>(0).into_owned();
         }
         let tau_i = self.tau_ff;
         // PD and adaptive PD.
         let e = qref - qm;
         let ed = qdref - vm;
-        let k_a = Mat7::from_row_slice(x.rows(b.k_a(), 49).as_slice());
-        let d_a = Mat7::from_row_slice(x.rows(b.d_a(), 49).as_slice());
-        let mut terms = adaptive_terms_within(&self.gains, &self.bounds, &e, &ed, &k_a, &d_a);
+        // K_a, D_a and their rates row-major, as the state holds them.
+        let adaptive: (&[Real; 49], &[Real; 49]) = (entries(x, b.k_a()), entries(x, b.d_a()));
+        let (k_a_rate, d_a_rate) = xd.as_mut_slice()[b.k_a()..b.d_a() + 49].split_at_mut(49);
+        let (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]) = (as_array_mut(k_a_rate), as_array_mut(d_a_rate));
+        let terms = adaptive_terms_row_major(&self.gains, &self.bounds, &e, &ed, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
         let mut util = [0.0; 7];
         for j in 0..7 {
             let raw = tau_i[j] + terms.tau_pd[j] + terms.tau_apd[j];
             let (t, u) = limit_torque(raw, self.tau_lo[j], self.tau_hi[j]);
             if t != raw {
-                freeze_learning(&mut terms, j, &self.gains, &k_a, &d_a);
+                freeze_learning_row_major(j, &self.gains, terms.gamma, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
             }
             tau[self.chain.dofs[j]] = t;
             util[j] = u;
         }
-        // The state holds K_a and D_a row-major: their transposes' column-major storage.
-        xd.rows_mut(b.k_a(), 49).copy_from_slice(terms.k_a_rate.transpose().as_slice());
-        xd.rows_mut(b.d_a(), 49).copy_from_slice(terms.d_a_rate.transpose().as_slice());
         if let Some((out, k)) = out {
             for j in 0..7 {
                 let d = self.chain.dofs[j];
@@ -261,8 +252,8 @@ impl LimbCtl {
                 out.utilisation[d] = util[j];
             }
             let lo = &mut out.limbs[k];
-            lo.k_a = k_a;
-            lo.d_a = d_a;
+            lo.k_a = Mat7::from_row_slice(adaptive.0);
+            lo.d_a = Mat7::from_row_slice(adaptive.1);
             lo.gamma = terms.gamma;
             lo.base_pose = bm.world_from_base;
             lo.base_pose_filtered = pose_f;
@@ -271,8 +262,25 @@ impl LimbCtl {
             lo.base_acceleration = bm.acceleration;
             lo.tip_wrench = w_tip;
             lo.tip_wrench_filtered = w_f;
-            lo.tip_pose = tip_pose;
+            lo.tip_pose = world_from_tip_body * self.tip_in_body;
         }
         Ok(())
     }
+}
+
+/// The `N` entries of `x` from `at` on.
+#[allow(clippy::expect_used)] // internal invariant: a range of N entries has N entries
+fn entries<const N: usize>(x: &DVec, at: usize) -> &[Real; N] {
+    x.as_slice()[at..at + N].try_into().expect("a range of N entries")
+}
+
+/// The `N` entries of `x` from `at` on, to write.
+fn entries_mut<const N: usize>(x: &mut DVec, at: usize) -> &mut [Real; N] {
+    as_array_mut(&mut x.as_mut_slice()[at..at + N])
+}
+
+/// `s` as an array of its length.
+#[allow(clippy::expect_used)] // internal invariant: callers pass N entries
+fn as_array_mut<const N: usize>(s: &mut [Real]) -> &mut [Real; N] {
+    s.try_into().expect("a slice of N entries")
 }

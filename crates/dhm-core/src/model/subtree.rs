@@ -3,7 +3,8 @@
 
 use super::{BaseMotion, BodyId, Data, Joint, Model, ModelBuilder};
 use crate::error::ModelError;
-use crate::spatial::SpatialTransform;
+use crate::math::Mat3;
+use crate::spatial::{Motion, SpatialTransform};
 
 /// A sub-tree extracted from a full model.
 #[derive(Clone, Debug)]
@@ -62,17 +63,21 @@ impl SubModel {
     /// kinematics up to accelerations (see [`crate::algo::forward_kinematics_acc`]).
     pub fn base_motion(&self, full_base: &BaseMotion, full_data: &Data) -> BaseMotion {
         let x = &self.parent_from_base;
-        match self.base_parent {
-            Some(p) => BaseMotion {
-                world_from_base: full_data.world_from_body[p.0] * *x,
-                velocity: x.inv_act_motion(&full_data.v[p.0]),
-                acceleration: x.inv_act_motion(&full_data.a[p.0]),
-            },
-            None => BaseMotion {
-                world_from_base: full_base.world_from_base * *x,
-                velocity: x.inv_act_motion(&full_base.velocity),
-                acceleration: x.inv_act_motion(&full_base.acceleration),
-            },
+        let (world_from_parent, v, a) = match self.base_parent {
+            Some(p) => (&full_data.world_from_body[p.0], &full_data.v[p.0], &full_data.a[p.0]),
+            None => (&full_base.world_from_base, &full_base.velocity, &full_base.acceleration),
+        };
+        if x.rotation == Mat3::identity() {
+            // A base frame only offset from its parent (a shoulder's or a hip's joint placement):
+            // the products without the factors 1 and the exact zeros of the identity.
+            let moved = |m: &Motion| Motion { angular: m.angular, linear: m.linear - x.translation.cross(&m.angular) };
+            BaseMotion {
+                world_from_base: SpatialTransform::new(world_from_parent.rotation, world_from_parent.transform_point(&x.translation)),
+                velocity: moved(v),
+                acceleration: moved(a),
+            }
+        } else {
+            BaseMotion { world_from_base: world_from_parent * x, velocity: x.inv_act_motion(v), acceleration: x.inv_act_motion(a) }
         }
     }
     /// Copies the sub-model's entries out of a full-model vector (q, v, τ, …).
