@@ -16,7 +16,8 @@ pub enum Integrator {
     SemiImplicitEuler,
     /// Heun's method (the explicit trapezoidal rule, Runge–Kutta of order 2): two evaluations
     /// per step, the second with each limb's inverse-dynamics feed-forward held from the first
-    /// ([`Stage::LaterHeldFeedForward`]).
+    /// (`Stage::LaterHeldFeedForward` in `human/integrate.rs`: the feed-forward moves with the
+    /// reaction-time and reference filters only).
     Heun,
     /// One evaluation of ẋ per step, each part by the method its dynamics call for: the
     /// skeleton by semi-implicit Euler (as [`Self::SemiImplicitEuler`]); the linear filters

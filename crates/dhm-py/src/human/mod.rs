@@ -403,7 +403,8 @@ impl Human {
     }
 
     /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default), `'heun'`
-    /// (Runge–Kutta 2: two evaluations per step),
+    /// (Runge–Kutta 2: two evaluations per step, the second with each limb's inverse-dynamics
+    /// feed-forward held from the first),
     /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
     /// `'split'` (one evaluation per step: the skeleton semi-implicit, the linear filters exact
     /// for inputs held over the step, K_a and D_a explicit Euler).
