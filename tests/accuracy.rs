@@ -24,7 +24,7 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
 fn the_default_run_agrees_with_the_reference_run() {
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
-    // The two closest to the bar (README "Speed and accuracy": worst series 1.10 % and 1.97 %).
+    // The two closest to the bar (README "Speed and accuracy": worst series 1.08 % and 1.85 %).
     for condition in ["RS_Tr0.1", "FS_Tr0.2"] {
         let a = agreement(&s, condition);
         assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{condition}: {a}");
