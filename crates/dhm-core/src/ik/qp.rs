@@ -340,11 +340,12 @@ impl ActiveSetQp {
             if is_active {
                 continue;
             }
-            // aᵀp and b − aᵀx; for a bound (a = ±e_j) the dot products are the entries.
+            // aᵀp and b − aᵀx; for a bound (a = ±e_j) the dot products are the entries (a lower
+            // bound's −lo − (−x) rounds as x − lo).
             let (ap, slack) = if c < N {
                 (p[c], hi[c] - x[c])
             } else if c < 2 * N {
-                (-p[c - N], -lo[c - N] - -x[c - N])
+                (-p[c - N], x[c - N] - lo[c - N])
             } else {
                 let r = &rows[c - 2 * N];
                 (r.a.dot(p), r.b - r.a.dot(x))
