@@ -1,105 +1,16 @@
 //! Tests of the limb IK (issue 3): convergence, limits, reach, nullspace posture, STM natural
-//! posture and mirroring, torso collision, continuity, QP backends against an independent
-//! projected-gradient solver, bad input, settings.
+//! posture and mirroring, torso collision, continuity, bad input, settings (the QP backends:
+//! `ik_qp.rs`).
 #![allow(clippy::unwrap_used)] // fixed test data
 
-use dhm_core::ik::{stm, ActiveSetQp, BoxQp, ClarabelQp, IkSettings, IkStatus, IkTarget, LimbIk, LinearRow, Mat7, QpBackend, TorsoPrism, Vec7, MAX_ROWS};
-use dhm_core::math::{Mat3, Real, UnitQuat, Vec3};
-use dhm_core::spatial::{Inertia, SpatialTransform};
-use dhm_core::{samples, FrameId, Joint, JointKind, Model, ModelBuilder};
+mod common;
+
+use common::{limbs, random_q, solver, target_at, v7, within_limits};
+use dhm_core::ik::{stm, IkSettings, IkStatus, IkTarget, LimbIk, QpBackend, TorsoPrism, Vec7};
+use dhm_core::math::{Real, UnitQuat, Vec3};
+use dhm_core::spatial::SpatialTransform;
+use dhm_core::{samples, FrameId};
 use rand::{Rng, SeedableRng};
-
-/// The mirror image (y → −y) of a right-limb model: rotation axes flip their x and z
-/// components (pseudovectors), translations flip y, names r_ → l_ (CONVENTIONS.md).
-fn mirrored(model: &Model) -> Model {
-    let m = Mat3::from_diagonal(&Vec3::new(1.0, -1.0, 1.0));
-    let mv = |v: &Vec3| Vec3::new(v.x, -v.y, v.z);
-    let name = |s: &str| s.replacen("r_", "l_", 1);
-    let mx = |x: &SpatialTransform| SpatialTransform::new(m * x.rotation * m, mv(&x.translation));
-    let mut b = ModelBuilder::new(format!("{}_mirrored", model.name));
-    for body in model.bodies() {
-        let mut joint: Joint = body.joint.clone();
-        joint.name = name(&joint.name);
-        joint.parent_from_joint = mx(&joint.parent_from_joint);
-        if let JointKind::Revolute { axis } = joint.kind {
-            joint.kind = JointKind::Revolute { axis: Vec3::new(-axis.x, axis.y, -axis.z) };
-        }
-        let i = body.inertia;
-        let inertia = Inertia::new(i.mass, mv(&i.com), m * i.inertia_com * m);
-        b.add_body(name(&body.name), body.parent, joint, inertia).unwrap();
-    }
-    for f in model.frames() {
-        b.add_frame(name(&f.name), f.body, mx(&f.body_from_frame)).unwrap();
-    }
-    b.build().unwrap()
-}
-
-/// A right leg with the human's conventions: hip 3 (−y, −x, +z), knee flexion (+y), knee
-/// axial rotation (+z), ankle (−y, +x); thigh and shank 0.43 m; sole frame below the ankle.
-fn right_leg() -> Model {
-    let mut b = ModelBuilder::new("leg7");
-    let t = SpatialTransform::from_translation;
-    let z = Vec3::zeros();
-    let d = |deg: Real| deg.to_radians();
-    let j = |n: &str, p: Vec3, ax: Vec3, lo: Real, hi: Real| Joint::revolute(n, t(p), ax).with_position_limits(d(lo), d(hi));
-    let m = Inertia::new(1.0, Vec3::new(0.0, 0.0, -0.1), Mat3::identity() * 0.01);
-    let h1 = b.add_body("r_hip_1", None, j("r_hip_flex", z, -Vec3::y(), -30.0, 120.0), Inertia::zero()).unwrap();
-    let h2 = b.add_body("r_hip_2", Some(h1), j("r_hip_abd", z, -Vec3::x(), -30.0, 45.0), Inertia::zero()).unwrap();
-    let th = b.add_body("r_thigh", Some(h2), j("r_hip_rot", z, Vec3::z(), -45.0, 45.0), m).unwrap();
-    let kn = b.add_body("r_knee", Some(th), j("r_knee_flex", Vec3::new(0.0, 0.0, -0.43), Vec3::y(), 0.0, 140.0), Inertia::zero()).unwrap();
-    let sh = b.add_body("r_shank", Some(kn), j("r_knee_rot", z, Vec3::z(), -30.0, 30.0), m).unwrap();
-    let a1 = b.add_body("r_ankle_1", Some(sh), j("r_ankle_flex", Vec3::new(0.0, 0.0, -0.43), -Vec3::y(), -45.0, 25.0), Inertia::zero()).unwrap();
-    let ft = b.add_body("r_foot", Some(a1), j("r_ankle_inv", z, Vec3::x(), -25.0, 35.0), m).unwrap();
-    b.add_frame("r_sole", ft, t(Vec3::new(0.05, 0.0, -0.08))).unwrap();
-    b.build().unwrap()
-}
-
-#[derive(Clone)]
-struct TestLimb {
-    model: Model,
-    tip: FrameId,
-    kind: dhm_core::Limb,
-}
-
-fn limbs() -> Vec<TestLimb> {
-    let arm = samples::arm7();
-    let left = mirrored(&arm);
-    let leg = right_leg();
-    let left_leg = mirrored(&leg);
-    let mk = |model: Model, tip: &str, kind| {
-        let tip = model.frame_id(tip).unwrap();
-        TestLimb { model, tip, kind }
-    };
-    vec![
-        mk(arm, "r_grip", dhm_core::Limb::RightArm),
-        mk(left, "l_grip", dhm_core::Limb::LeftArm),
-        mk(leg, "r_sole", dhm_core::Limb::RightLeg),
-        mk(left_leg, "l_sole", dhm_core::Limb::LeftLeg),
-    ]
-}
-
-fn solver(l: &TestLimb, settings: IkSettings, torso: Option<TorsoPrism>) -> LimbIk {
-    LimbIk::new(&l.model, l.tip, l.kind, settings, torso).unwrap()
-}
-
-fn random_q(ik: &LimbIk, rng: &mut impl Rng, shrink: Real) -> Vec7 {
-    let (lo, hi) = ik.limits();
-    Vec7::from_fn(|i, _| {
-        let (a, b) = (lo[i], hi[i]);
-        let c = 0.5 * (a + b);
-        let h = 0.5 * (b - a) * shrink;
-        rng.random_range(c - h..c + h)
-    })
-}
-
-fn within_limits(ik: &LimbIk, q: &Vec7) -> bool {
-    let (lo, hi) = ik.limits();
-    (0..7).all(|i| q[i] >= lo[i] - 1e-12 && q[i] <= hi[i] + 1e-12)
-}
-
-fn target_at(ik: &mut LimbIk, q: &Vec7) -> IkTarget {
-    IkTarget::from_transform(&ik.forward(q).0)
-}
 
 #[test]
 fn random_reachable_targets_converge_within_limits() {
@@ -439,155 +350,6 @@ fn circle_tracking_is_continuous() {
     assert!(max_jump < 5e-3, "jump of {max_jump} rad between steps");
 }
 
-/// Projected gradient on the box, independent of both backends.
-fn projected_gradient(h: &Mat7, f: &Vec7, lo: &Vec7, hi: &Vec7) -> Vec7 {
-    let step = 1.0 / h.symmetric_eigenvalues().max();
-    let mut x = Vec7::zeros();
-    for _ in 0..200_000 {
-        let xn = (x - (h * x + f) * step).sup(lo).inf(hi);
-        if (xn - x).amax() < 1e-15 {
-            break;
-        }
-        x = xn;
-    }
-    x
-}
-
-#[test]
-fn clarabel_iteration_matches_projected_gradient_and_active_set() {
-    let l = &limbs()[0];
-    let mut ik = solver(l, IkSettings { max_step: 0.2, ..IkSettings::default() }, None);
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-    let mut clarabel = ClarabelQp::new().unwrap();
-    let mut active = ActiveSetQp::new();
-    let mut active_bounds = 0;
-    for _ in 0..10 {
-        let q_target = random_q(&ik, &mut rng, 1.0);
-        let target = target_at(&mut ik, &q_target);
-        let start = random_q(&ik, &mut rng, 1.0);
-        let qp = ik.iteration_qp(&target, start.as_slice()).unwrap();
-        let a = clarabel.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
-        let b = projected_gradient(&qp.h, &qp.f, &qp.lo, &qp.hi);
-        let c = active.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
-        assert!((a - b).amax() < 5e-5, "clarabel {a:?} vs projected gradient {b:?}");
-        assert!((c - b).amax() < 1e-8, "active set {c:?} vs projected gradient {b:?}");
-        active_bounds += (0..7).filter(|&i| (b[i] - qp.lo[i]).abs() < 1e-9 || (b[i] - qp.hi[i]).abs() < 1e-9).count();
-    }
-    assert!(active_bounds > 5, "no bounds active: the test would not see a bound error");
-}
-
-#[test]
-fn qp_backends_agree_with_collision_rows() {
-    let l = &limbs()[0];
-    let mut ik = solver(l, IkSettings::default(), Some(TorsoPrism::default_for(dhm_core::Limb::RightArm)));
-    let mut clarabel = ClarabelQp::new().unwrap();
-    let mut active = ActiveSetQp::new();
-    // Forearm near the chest, target across the body.
-    let q = [0.2, -0.3, 1.0, 1.6, 0.0, 0.0, 0.0];
-    let target = IkTarget::new(Vec3::new(0.1, 0.35, -0.3), UnitQuat::identity());
-    let qp = ik.iteration_qp(&target, &q).unwrap();
-    assert!(qp.rows[0].a.norm() > 0.0, "collision row not active");
-    let a = clarabel.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
-    let c = active.solve(&qp.h, &qp.f, &qp.lo, &qp.hi, &qp.rows).unwrap();
-    assert!((a - c).amax() < 1e-6, "{a:?} vs {c:?}");
-    for r in &qp.rows {
-        assert!(r.a.dot(&a) <= r.b + 1e-7);
-    }
-}
-
-#[test]
-fn active_set_ends_when_the_step_is_at_round_off() {
-    // An IK iteration QP without the posture row (H = AᵀA + λ²I, cond ~3e3) from the collision
-    // sweep: from the working set's minimiser the KKT step is 1e-13, round-off, not zero. The
-    // active-set solver must stop there (it looped to its iteration limit when it waited for a
-    // step below 1e-13 · (1 + |x|)) and agree with Clarabel.
-    let h_cols: [[Real; 7]; 7] = [
-        [0.0744059572938752, -0.04234046222585067, -0.04996038792191161, 0.046066688131675, 0.0160281746149455, -0.011534811829016726, 0.013216956894434835],
-        [
-            -0.04234046222585067,
-            0.15184257582306865,
-            -0.028356800579528284,
-            -0.10106815716464704,
-            -0.0033581413437093113,
-            0.020162795255519585,
-            -0.014456209001499824,
-        ],
-        [
-            -0.04996038792191161,
-            -0.028356800579528284,
-            0.12739703746910483,
-            -0.002050315784720969,
-            0.01425094711924297,
-            0.01809500473437951,
-            0.03440496154745145,
-        ],
-        [0.046066688131675, -0.10106815716464704, -0.002050315784720969, 0.13237527987395448, 0.008884419159215342, -0.040587257001167165, 0.01709853177735591],
-        [
-            0.0160281746149455,
-            -0.0033581413437093113,
-            0.01425094711924297,
-            0.008884419159215342,
-            0.025822533398531296,
-            -0.0002730793299650892,
-            0.022215474442777418,
-        ],
-        [
-            -0.011534811829016726,
-            0.020162795255519585,
-            0.01809500473437951,
-            -0.040587257001167165,
-            -0.0002730793299650892,
-            0.029077246962510402,
-            -4.7700144118874414e-5,
-        ],
-        [
-            0.013216956894434835,
-            -0.014456209001499824,
-            0.03440496154745145,
-            0.01709853177735591,
-            0.022215474442777418,
-            -4.7700144118874414e-5,
-            0.029000000000000012,
-        ],
-    ];
-    let h = Mat7::from_fn(|i, j| h_cols[j][i]);
-    let f = Vec7::from_row_slice(&[
-        -0.04784073357458147,
-        0.05595330775082712,
-        0.028702080724434226,
-        -0.05354620109935648,
-        -2.339518512298312e-5,
-        -0.00031200458305920796,
-        -4.370306724413932e-5,
-    ]);
-    let lo = Vec7::from_row_slice(&[-0.0075622240047823475, -0.3, -0.3, -0.3, -0.3, -0.3, -0.3]);
-    let hi = Vec7::from_row_slice(&[0.3, 0.3, 0.002616700655102777, 0.3, 0.2394987404160751, 0.3, 0.3]);
-    let mut rows = [LinearRow::INACTIVE; MAX_ROWS];
-    rows[0] = LinearRow {
-        a: Vec7::from_row_slice(&[0.20136613330392183, -0.23640367227700265, -0.12137300267032054, 0.2263120930348684, 6.938893903907228e-18, -0.0, -0.0]),
-        b: 0.0,
-    };
-    rows[1] = LinearRow { a: Vec7::from_row_slice(&[0.14273283425360184, -0.035705164879926546, -0.0, -0.0, -0.0, -0.0, -0.0]), b: 0.08347026625242504 };
-    let a = ClarabelQp::new().unwrap().solve(&h, &f, &lo, &hi, &rows).unwrap();
-    let mut active = ActiveSetQp::new();
-    let c = active.solve(&h, &f, &lo, &hi, &rows).unwrap();
-    assert!((a - c).amax() < 1e-8, "{a:?} vs {c:?}");
-    assert!(active.last_iterations() < 10, "{} active-set iterations", active.last_iterations());
-}
-
-#[test]
-fn both_backends_solve_the_same() {
-    let l = &limbs()[0];
-    let mut a = solver(l, IkSettings { qp_backend: QpBackend::Clarabel, ..IkSettings::default() }, None);
-    let mut b = solver(l, IkSettings { qp_backend: QpBackend::ActiveSet, ..IkSettings::default() }, None);
-    let target = target_at(&mut a, &v7([0.9, 0.3, 0.2, 1.0, 0.3, 0.2, -0.1]));
-    let ra = a.solve(&target, None).unwrap();
-    let rb = b.solve(&target, None).unwrap();
-    assert_eq!(ra.status, IkStatus::Converged);
-    assert_eq!(rb.status, IkStatus::Converged);
-    assert!((ra.q - rb.q).amax() < 1e-4);
-}
-
 #[test]
 fn malformed_input_is_an_error() {
     let l = &limbs()[0];
@@ -644,10 +406,6 @@ fn solve_in_world_matches_base_frame() {
     let b = ik.solve_in_world(&world_from_base, &tw, Some(&start)).unwrap();
     assert_eq!(a.status, IkStatus::Converged);
     assert!((a.q - b.q).amax() < 1e-6);
-}
-
-fn v7(a: [Real; 7]) -> Vec7 {
-    Vec7::from_column_slice(&a)
 }
 
 #[test]
