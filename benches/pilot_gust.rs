@@ -1,7 +1,8 @@
 //! `pilot_gust/step`: one coupled step of the pilot-in-the-loop gust study (issue 6) — gust,
 //! roll PID, stick reference, human (IK every step, motor control, ABA on 34 DOF), grip, stick,
-//! aircraft — at dt = 1 ms, during the gust, with the scenario's integrator (`step`: Heun) and
-//! with RK4 and the split integrator (`step_rk4`, `step_split`). The real-time factor of one whole condition is
+//! aircraft — at dt = 1 ms, during the gust, with the scenario's integrator (`step`: Heun with
+//! the body held) and with Heun, RK4 and the split integrator (`step_heun`, `step_rk4`,
+//! `step_split`). The real-time factor of one whole condition is
 //! printed by `cargo run --release --example pilot_gust`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -12,8 +13,9 @@ use std::hint::black_box;
 
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("pilot_gust");
-    // `step`: the scenario's integrator (Heun); `step_rk4`, `step_split`: the others.
-    for (name, integrator) in [("step", None), ("step_rk4", Some(Integrator::Rk4)), ("step_split", Some(Integrator::Split))] {
+    // `step`: the scenario's integrator (Heun with the body held); the others by name.
+    let others = [("step_heun", Integrator::Heun), ("step_rk4", Integrator::Rk4), ("step_split", Integrator::Split)];
+    for (name, integrator) in [("step", None)].into_iter().chain(others.map(|(n, i)| (n, Some(i)))) {
         let mut s = Scenario::builtin();
         if let Some(i) = integrator {
             s.integrator = i;

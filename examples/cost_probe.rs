@@ -4,7 +4,7 @@
 //! ```text
 //! cargo build --release --example cost_probe --no-default-features
 //! valgrind --tool=callgrind --collect-atstart=no --toggle-collect='*cost_probe*steps_in_the_gust*' \
-//!     target/release/examples/cost_probe [N] [rk4|heun|split|semi_implicit_euler]
+//!     target/release/examples/cost_probe [N] [rk4|heun|heun_held_body|split|semi_implicit_euler]
 //! ```
 //!
 //! Builds the built-in scenario's first condition (trim and settling), steps it to the gust's
@@ -35,7 +35,7 @@ fn main() -> ExitCode {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    const USAGE: &str = "usage: cost_probe [N] [rk4|heun|split|semi_implicit_euler]";
+    const USAGE: &str = "usage: cost_probe [N] [rk4|heun|heun_held_body|split|semi_implicit_euler]";
     let n = match std::env::args().nth(1) {
         None => DEFAULT_STEPS,
         Some(a) => a.parse::<usize>().map_err(|e| format!("{USAGE} (N: steps to measure): '{a}': {e}"))?,
@@ -46,6 +46,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             "rk4" => Integrator::Rk4,
             "split" => Integrator::Split,
             "heun" => Integrator::Heun,
+            "heun_held_body" => Integrator::HeunHeldBody,
             "semi_implicit_euler" => Integrator::SemiImplicitEuler,
             _ => return Err(format!("{USAGE}: unknown integrator '{a}'").into()),
         };

@@ -1,4 +1,4 @@
-//! The default run (Heun at 1 ms) against a reference run (issue 13): RK4 at a quarter of the
+//! The default run (Heun with the body held, at 1 ms) against a reference run (issue 13): RK4 at a quarter of the
 //! step, the IK at the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's
 //! peaks within 1 %, the same most loaded joint, the summary's series within 2 % of their
 //! peaks; over 5 s (the gust and the recovery) for the two conditions closest to the bar. And the
@@ -24,7 +24,7 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
 fn the_default_run_agrees_with_the_reference_run() {
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
-    // The two closest to the bar (README "Speed and accuracy": worst series 1.08 % and 1.85 %).
+    // The two closest to the bar (README "Speed and accuracy": worst series 1.60 % and 1.88 %).
     for condition in ["RS_Tr0.1", "FS_Tr0.2"] {
         let a = agreement(&s, condition);
         assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{condition}: {a}");
@@ -64,12 +64,15 @@ fn a_reference_with_a_different_condition_does_not_agree() {
 }
 
 #[test]
-fn the_split_integrator_agrees_for_full_strength() {
-    // One evaluation per step instead of four; within the bar for the full-strength pilot (the
-    // reduced-strength run is not: README, "Speed and accuracy").
-    let mut s = Scenario::builtin();
-    s.duration_s = 5.0;
-    s.integrator = Integrator::Split;
-    let a = agreement(&s, "FS_Tr0.1");
-    assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{a}");
+fn heun_and_the_split_integrator_agree_where_they_meet_the_bar() {
+    // Heun with both stages' rigid body, where it is closest to the bar (README: worst series
+    // 1.85 %, FS_Tr0.2); the split integrator, one evaluation per step, for the full-strength
+    // pilot only (the reduced-strength run misses it: README, "Speed and accuracy").
+    for (integrator, condition) in [(Integrator::Heun, "FS_Tr0.2"), (Integrator::Split, "FS_Tr0.1")] {
+        let mut s = Scenario::builtin();
+        s.duration_s = 5.0;
+        s.integrator = integrator;
+        let a = agreement(&s, condition);
+        assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{integrator:?}, {condition}: {a}");
+    }
 }

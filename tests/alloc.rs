@@ -30,7 +30,7 @@ fn allocations(f: impl FnOnce()) -> usize {
 #[test]
 fn the_coupled_step_does_not_allocate() {
     let _alone = ONE_AT_A_TIME.lock().unwrap_or_else(std::sync::PoisonError::into_inner);
-    for integrator in [Integrator::Heun, Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
+    for integrator in [Integrator::HeunHeldBody, Integrator::Heun, Integrator::Rk4, Integrator::Split, Integrator::SemiImplicitEuler] {
         let mut s = Scenario::builtin();
         s.integrator = integrator;
         let mut sim = CoupledSim::new(&s, &s.conditions[0]).unwrap();

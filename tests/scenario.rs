@@ -16,7 +16,7 @@ fn builtin_is_the_papers_study() {
     assert!(s.duration_s >= 5.0 && s.duration_s == 10.0);
     assert_eq!(s.step_s, 0.001);
     assert_eq!(s.n_steps(), 10_000);
-    assert_eq!(s.integrator, Integrator::Heun);
+    assert_eq!(s.integrator, Integrator::HeunHeldBody);
     assert_eq!((s.pilot.stature_m, s.pilot.mass_kg), (1.75, 80.0));
     assert!(s.airframe.is_builtin() && s.cockpit.is_builtin());
     s.load_airframe().expect("builtin airframe");
@@ -54,7 +54,7 @@ fn malformed_scenarios_name_the_key() {
     assert!(e.contains("condition[2].strength_factor"), "{e}");
     let e = err_of(&good.replace("direction = [0.0, 1.0, 1.0]", "direction = [0.0, 0.0, 0.0]"));
     assert!(e.contains("gust.direction"), "{e}");
-    let e = err_of(&good.replace("integrator = \"heun\"", "integrator = \"leapfrog\""));
+    let e = err_of(&good.replace("integrator = \"heun_held_body\"", "integrator = \"leapfrog\""));
     assert!(e.contains("leapfrog") || e.contains("integrator"), "{e}");
     let e = err_of(&good.replace("kp = 0.2", "kp = -1.0"));
     assert!(e.contains("roll_controller") && e.contains("kp"), "{e}");

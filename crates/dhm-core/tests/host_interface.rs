@@ -215,6 +215,11 @@ fn seat_reaction_is_the_momentum_the_seat_gives_up() {
         // fastest time scale, 1e-5 measured on this reach; 1e-4 bounds it (and fails with the
         // first stage's wrench alone, which is off by O(dt/T)).
         (Integrator::Heun, 1e-4),
+        // Heun with the body held: the second stage's reaction is the first's plus the support
+        // of its torque change under the first stage's inertia (`algo::aba`'s linear update), so
+        // the rigid body's own change over the step (poses, bias forces) is first order, as in
+        // semi-implicit Euler: O(dt/T) ≈ 2e-2 at the peak of the reach, 1.2e-2 measured.
+        (Integrator::HeunHeldBody, 2.5e-2),
         // Semi-implicit Euler: the reaction is the first stage's, and q moves with the new v:
         // the local error is O(dt²) · d/dt(R), i.e. (dt/T) ≈ 2e-2 of the momentum step at the
         // peak of the reach; 5e-2 bounds it.

@@ -214,7 +214,8 @@ def test_a_pickled_human_continues_bit_for_bit_in_a_fresh_process(tmp_path: Path
 
 def test_a_restored_state_repeats_the_run() -> None:
     h = dhm.Human()
-    h.set_integrator("semi_implicit_euler")
+    # The integrator that carries the most from one evaluation to the next within a step.
+    h.set_integrator("heun_held_body")
     start = h.frame_pose("r_grip")
     for inputs in schedule(0, 50, start):
         h.step(DT, **inputs)
@@ -291,7 +292,7 @@ def test_bad_input_raises_the_documented_errors_and_leaves_the_human_unchanged()
         (NonFiniteError, r"state.q_ik: non-finite value NaN at index 7", restore(x, nan_at(q_ik, 7))),
         (UnknownNameError, r"unknown frame 'nope'", lambda: h.frame_pose("nope")),
         (OutOfRangeError, r"frame -1", lambda: h.frame_velocity(-1)),
-        (DataError, r"integrator: expected 'rk4', 'heun', 'semi_implicit_euler' or 'split', got 'eu'", lambda: h.set_integrator("eu")),
+        (DataError, r"integrator: expected 'rk4', 'heun', 'heun_held_body', 'semi_implicit_euler' or 'split', got 'eu'", lambda: h.set_integrator("eu")),
         (DataError, r"ik_every: must be >= 1, got 0", lambda: h.set_ik_every(0)),
         (OutOfRangeError, r"state entry 100000", lambda: h.state_name(100000)),
     ]

@@ -158,6 +158,63 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
     }
 }
 
+/// Updates the result of the last [`aba`] on `data` for a change `dtau` of its joint torques,
+/// everything else of that call held: `data.ddq += M⁻¹ dtau` (M at that call's q), and its
+/// bias forces, accelerations and `u` with it, so that [`base_wrench`] gives the support under
+/// the new torques. ABA is linear in τ: with the factors it left (`U`, `D`, the transforms),
+/// the change costs passes 2 and 3 on six-vectors only, a fraction of a whole ABA. `dtau` has
+/// length nv (not checked: a crate-internal caller passes its own model's torques).
+pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
+    let bodies = model.bodies();
+    for f in data.dpa.iter_mut() {
+        *f = Force::zero();
+    }
+    for i in (0..bodies.len()).rev() {
+        let b = &bodies[i];
+        let mut dpa = data.dpa[i].to_vec6();
+        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+            let du = dtau[d] - ax.dot(&data.dpa[i].angular);
+            data.du[i] = du;
+            dpa += data.u_vec[i] * (du / data.d[i]);
+        }
+        if let Some(p) = b.parent {
+            let x = &data.parent_from_body[i];
+            let dpa = Force::from_vec6(&dpa);
+            let moved = match data.aba_rotation[i] {
+                JointRotation::AboutX => x.act_force_about::<0>(&dpa),
+                JointRotation::AboutY => x.act_force_about::<1>(&dpa),
+                JointRotation::AboutZ => x.act_force_about::<2>(&dpa),
+                JointRotation::General => x.act_force(&dpa),
+            };
+            data.dpa[p.0] += moved;
+        }
+    }
+    for (i, b) in bodies.iter().enumerate() {
+        let mut da = match b.parent {
+            Some(p) => {
+                let x = &data.parent_from_body[i];
+                let ap = &data.da[p.0];
+                match data.aba_rotation[i] {
+                    JointRotation::AboutX => x.inv_act_motion_about::<0>(ap),
+                    JointRotation::AboutY => x.inv_act_motion_about::<1>(ap),
+                    JointRotation::AboutZ => x.inv_act_motion_about::<2>(ap),
+                    JointRotation::General => x.inv_act_motion(ap),
+                }
+            }
+            None => Motion::zero(),
+        };
+        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+            let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) / data.d[i];
+            data.ddq[d] += dqdd;
+            data.u[i] += data.du[i];
+            da.angular += ax * dqdd;
+        }
+        data.da[i] = da;
+        data.a[i] += da;
+        data.pa[i] += data.dpa[i];
+    }
+}
+
 /// `c = v × s q̇` for `s = [a; 0]`; for `a = ±e_K`, `w = a_K q̇` and in components (i, j) of both
 /// parts `(x_j w, −x_i w)`, 0 in K: the general cross product's products without its exact zeros
 /// (only the sign of an exact zero may differ).
@@ -207,4 +264,44 @@ pub fn base_wrench(model: &Model, data: &Data) -> Force {
         }
     }
     w
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::samples;
+    use crate::spatial::SpatialTransform;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn a_torque_change_after_aba_is_the_aba_of_the_changed_torques() {
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut r = |n: usize, s: Real| DVec::from_fn(n, |_, _| rng.random_range(-s..s));
+        let models = [samples::random_tree(12, 3), samples::arm7(), crate::HumanModel::builtin_male().unwrap().model];
+        for model in &models {
+            let n = model.nv();
+            let (mut d1, mut d2) = (model.make_data(), model.make_data());
+            for _ in 0..4 {
+                let (q, v, tau1, tau2) = (r(n, 2.0), r(n, 2.0), r(n, 20.0), r(n, 20.0));
+                let w = r(12, 3.0);
+                let base = BaseMotion {
+                    world_from_base: SpatialTransform::identity(),
+                    velocity: Motion::from_vec6(&w.fixed_rows::<6>(0).into_owned()),
+                    acceleration: Motion::from_vec6(&w.fixed_rows::<6>(6).into_owned()),
+                };
+                let fext: Vec<Force> = (0..model.num_bodies()).map(|_| Force::from_vec6(&Vec6::from_iterator(r(6, 5.0).iter().copied()))).collect();
+                aba(model, &mut d1, &base, &q, &v, &tau1, Some(&fext)).unwrap();
+                aba_torque_change(model, &mut d1, &(&tau2 - &tau1));
+                let direct = aba(model, &mut d2, &base, &q, &v, &tau2, Some(&fext)).unwrap().clone();
+                let err = (&d1.ddq - &direct).amax();
+                assert!(err < 1e-9 * (1.0 + direct.amax()), "{}: q̈ after the torque change off ABA's by {err:e}", model.name);
+                let (w1, w2) = (base_wrench(model, &d1).to_vec6(), base_wrench(model, &d2).to_vec6());
+                assert!((w1 - w2).amax() < 1e-9 * (1.0 + w2.amax()), "{}: base wrench {w1} vs {w2}", model.name);
+                // The change is not zero: without it, q̈ stays τ1's.
+                assert!((&tau2 - &tau1).amax() > 1.0 && (&direct - &aba(model, &mut d2, &base, &q, &v, &tau1, Some(&fext)).unwrap().clone()).amax() > 1e-3);
+            }
+        }
+    }
 }

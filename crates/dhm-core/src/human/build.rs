@@ -111,6 +111,7 @@ impl Human {
             zeros: DVec::zeros(nv),
             tau: DVec::zeros(nv),
             tau_total: DVec::zeros(nv),
+            tau_aba: DVec::zeros(nv),
             q_ref_full: q0,
             fext_full: vec![Force::zero(); nb],
             q_s: DVec::zeros(nv),

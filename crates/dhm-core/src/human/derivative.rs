@@ -3,7 +3,7 @@
 //! limits, forward dynamics (ABA) and the wrench the seat transmits.
 
 use super::integrate::Stage;
-use super::limb::LimbEnv;
+use super::limb::{LimbEnv, LimbHold};
 use super::{ExternalWrench, Human, HumanError};
 use crate::algo;
 use crate::control::{filter, limit_torque};
@@ -40,29 +40,37 @@ impl Human {
     /// [`Self::derivative`] with q and v already unpacked from x.
     fn derivative_at(&mut self, x: &DVec, q: &DVec, v: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, stage: Stage) -> Result<Force, HumanError> {
         let capture = stage == Stage::First;
-        let hold_feed_forward = stage == Stage::LaterHeldFeedForward;
+        let hold = match stage {
+            Stage::First | Stage::Later => LimbHold::Nothing,
+            Stage::LaterHeldFeedForward => LimbHold::FeedForward,
+            Stage::LaterHeldBody => LimbHold::Inputs,
+        };
+        let held_body = stage == Stage::LaterHeldBody;
         let model = &self.hm.model;
         let nv = self.layout.nv;
         let t_r = self.params.reaction_time_s;
         // Kinematics in the seat frame; torso joint accelerations left out (module doc). The
         // seat is the base at identity, so at the q of the read-access kinematics (the step's
-        // first stage) their poses are this stage's.
-        if *q == self.kin_q {
-            self.data.parent_from_body.copy_from_slice(&self.kin.parent_from_body);
-            self.data.world_from_body.copy_from_slice(&self.kin.world_from_body);
-            algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
-        } else {
-            algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
-        }
-        // External wrenches into body frames.
-        for f in self.fext_full.iter_mut() {
-            *f = Force::zero();
-        }
-        for w in inp.wrenches {
-            let fr = model.frame(w.frame);
-            let seat_from_frame_origin = SpatialTransform::from_translation((self.data.world_from_body[fr.body.0] * fr.body_from_frame).translation);
-            let w_seat = seat_from_frame_origin.act_force(&w.wrench);
-            self.fext_full[fr.body.0] += self.data.world_from_body[fr.body.0].inv_act_force(&w_seat);
+        // first stage) their poses are this stage's. Holding the body, the kinematics and the
+        // external wrenches in body frames stay the last evaluation's.
+        if !held_body {
+            if *q == self.kin_q {
+                self.data.parent_from_body.copy_from_slice(&self.kin.parent_from_body);
+                self.data.world_from_body.copy_from_slice(&self.kin.world_from_body);
+                algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
+            } else {
+                algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
+            }
+            // External wrenches into body frames.
+            for f in self.fext_full.iter_mut() {
+                *f = Force::zero();
+            }
+            for w in inp.wrenches {
+                let fr = model.frame(w.frame);
+                let seat_from_frame_origin = SpatialTransform::from_translation((self.data.world_from_body[fr.body.0] * fr.body_from_frame).translation);
+                let w_seat = seat_from_frame_origin.act_force(&w.wrench);
+                self.fext_full[fr.body.0] += self.data.world_from_body[fr.body.0].inv_act_force(&w_seat);
+            }
         }
         xd.rows_mut(0, nv).copy_from(v);
         self.q_ref_full.copy_from(&self.state.q_ik);
@@ -78,7 +86,7 @@ impl Human {
                 t_r,
                 w_r: self.params.reference_filter_rad_s,
             };
-            l.derivative(&env, x, xd, &mut self.tau, hold_feed_forward, capture.then_some((&mut self.out, k)))?;
+            l.derivative(&env, x, xd, &mut self.tau, hold, capture.then_some((&mut self.out, k)))?;
         }
         // Torso and neck: PD to the rest posture + gravity feed-forward in the filtered seat motion.
         let so = self.layout.seat;
@@ -141,8 +149,18 @@ impl Human {
                 self.out.tau_passive[d] = passive;
             }
         }
-        // ABA on the stage's kinematics, computed above at the same (q, v) and seat motion.
-        let ddq = algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?;
+        let ddq = if held_body {
+            // The last ABA's result for this stage's torques: its inertia and bias forces held.
+            // `tau_aba` becomes the change τ − τ_last.
+            self.tau_aba -= &self.tau_total;
+            self.tau_aba.neg_mut();
+            algo::aba::aba_torque_change(model, &mut self.data, &self.tau_aba);
+            &self.data.ddq
+        } else {
+            // ABA on the stage's kinematics, computed above at the same (q, v) and seat motion.
+            algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?
+        };
+        self.tau_aba.copy_from(&self.tau_total);
         xd.rows_mut(nv, nv).copy_from(ddq);
         if capture {
             let out = &mut self.out;

@@ -25,6 +25,14 @@ pub enum Integrator {
     /// held over the step (an exponential integrator: no error from the filters' own time
     /// constants, however short); K_a and D_a, which change slowly, by explicit Euler.
     Split,
+    /// Heun's method for the controller, explicit Euler for the rigid body: the second
+    /// evaluation (`Stage::LaterHeldBody`) evaluates every torque (PD, adaptive, posture,
+    /// passive limits, torque limits) and every controller state's rate anew, and holds from
+    /// the first the skeleton's kinematics, its inertia and bias forces (`q̈₂ = q̈₁ + M(q₁)⁻¹ (τ₂
+    /// − τ₁)`), the external wrenches and the limbs' measured inputs. What is held changes with
+    /// the posture and its rates (the body's own time scales); what is stiff at 1 kHz (the
+    /// joints' damping, the passive limits) is in the torques.
+    HeunHeldBody,
 }
 
 /// Which evaluation of a step [`Integrator::advance`] asks the derivative for.
@@ -41,6 +49,12 @@ pub(super) enum Stage {
     /// below the coupling's own hold (README "Speed and accuracy"); the PD and adaptive terms,
     /// which act on the limb's own state, are evaluated anew.
     LaterHeldFeedForward,
+    /// A later one with the feed-forward and the rigid body held from the last evaluation: its
+    /// kinematics, the limbs' measured base motions and tip wrenches, the external wrenches in
+    /// body frames, and its forward dynamics but for the torques, `q̈ = q̈_last + M⁻¹ (τ −
+    /// τ_last)` with the last ABA's factors (M, the bias forces at its q and q̇). Every joint
+    /// torque and every controller state's rate is evaluated anew at the stage's x.
+    LaterHeldBody,
 }
 
 /// The linear filters of the state, which [`Integrator::Split`] integrates exactly.
@@ -135,10 +149,11 @@ impl Integrator {
                 x.axpy(dt / 6.0, k4, 1.0);
                 Ok((w1 + w4) * (1.0 / 6.0) + (w2 + w3) * (1.0 / 3.0))
             }
-            Integrator::Heun => {
+            Integrator::Heun | Integrator::HeunHeldBody => {
                 xtmp.copy_from(x0);
                 xtmp.axpy(dt, k1, 1.0);
-                let w2 = f(xtmp, k2, Stage::LaterHeldFeedForward)?;
+                let later = if self == Integrator::Heun { Stage::LaterHeldFeedForward } else { Stage::LaterHeldBody };
+                let w2 = f(xtmp, k2, later)?;
                 x.axpy(dt / 2.0, k1, 1.0);
                 x.axpy(dt / 2.0, k2, 1.0);
                 Ok((w1 + w2) * 0.5)

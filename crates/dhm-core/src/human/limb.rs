@@ -40,6 +40,29 @@ pub(super) struct LimbCtl {
     fext: Vec<Force>,
     /// The feed-forward torques of the last evaluation that computed them \[N·m\].
     tau_ff: Vec7,
+    /// The PT1 filters' inputs (base pose, twist, acceleration, sensed tip wrench) of the last
+    /// evaluation that read them from the skeleton.
+    u_in: [Real; LimbBlock::FILTERED],
+}
+
+/// What a limb's derivative holds from the last evaluation that computed it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum LimbHold {
+    /// Nothing: everything evaluated anew.
+    Nothing,
+    /// The inverse-dynamics feed-forward (`Stage::LaterHeldFeedForward`).
+    FeedForward,
+    /// The feed-forward and the PT1 filters' inputs, which the skeleton's kinematics give
+    /// (`Stage::LaterHeldBody`).
+    Inputs,
+}
+
+/// What the skeleton's kinematics give a limb: its base motion, the wrench at its tip (limb base
+/// axes, about the tip point) and the tip's pose (seat frame).
+struct Measured {
+    base: BaseMotion,
+    w_tip: Force,
+    tip_pose: SpatialTransform,
 }
 
 /// What one limb's derivative reads of the whole body.
@@ -98,6 +121,7 @@ impl LimbCtl {
             posed_at: DVec::from_element(7, Real::NAN),
             fext: vec![Force::zero(); nb],
             tau_ff: Vec7::zeros(),
+            u_in: [0.0; LimbBlock::FILTERED],
         }
     }
 
@@ -137,21 +161,9 @@ impl LimbCtl {
         }
     }
 
-    /// This limb's part of ẋ and of τ at x; with `hold_feed_forward`, the inverse-dynamics
-    /// feed-forward of the last evaluation that computed it (`Stage::LaterHeldFeedForward`);
-    /// with `out`, its outputs too.
-    pub fn derivative(
-        &mut self,
-        env: &LimbEnv<'_>,
-        x: &DVec,
-        xd: &mut DVec,
-        tau: &mut DVec,
-        hold_feed_forward: bool,
-        out: Option<(&mut HumanOutputs, usize)>,
-    ) -> Result<(), HumanError> {
-        let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
-        let b = self.block;
-        // Measured inputs: limb base motion and the wrench at the tip point.
+    /// What the skeleton measured for this limb at `env`: its base motion, the wrench at its
+    /// tip and the tip's pose; stores the PT1 filters' inputs (`u_in`) from them.
+    fn measure(&mut self, env: &LimbEnv<'_>, x: &DVec) -> Measured {
         let bm = self.sub.base_motion(env.seat, env.data);
         let world_from_tip_body = env.data.world_from_body[self.tip_body_full.0];
         let wrench_body = env.fext[self.tip_body_full.0];
@@ -164,26 +176,43 @@ impl LimbCtl {
             Some(w) => Force::new(bm.world_from_base.rotation.tr_mul(&w.angular), bm.world_from_base.rotation.tr_mul(&w.linear)),
             None => w_tip,
         };
-        // PT1 filters.
-        let u_pos = bm.world_from_base.translation;
-        let u_quat = filter::same_hemisphere(&x.fixed_rows::<4>(b.quat()).into_owned(), &bm.world_from_base.quaternion().coords);
-        let u_tw = bm.velocity.to_vec6();
-        let u_acc = bm.acceleration.to_vec6();
-        let u_w = w_sensed.to_vec6();
-        let mut u = [0.0; LimbBlock::FILTERED];
-        u[0..3].copy_from_slice(u_pos.as_slice());
+        let u_quat = filter::same_hemisphere(&x.fixed_rows::<4>(self.block.quat()).into_owned(), &bm.world_from_base.quaternion().coords);
+        let u = &mut self.u_in;
+        u[0..3].copy_from_slice(bm.world_from_base.translation.as_slice());
         u[3..7].copy_from_slice(u_quat.as_slice());
-        u[7..13].copy_from_slice(u_tw.as_slice());
-        u[13..19].copy_from_slice(u_acc.as_slice());
-        u[19..25].copy_from_slice(u_w.as_slice());
+        u[7..13].copy_from_slice(bm.velocity.to_vec6().as_slice());
+        u[13..19].copy_from_slice(bm.acceleration.to_vec6().as_slice());
+        u[19..25].copy_from_slice(w_sensed.to_vec6().as_slice());
+        Measured { base: bm, w_tip, tip_pose: world_from_tip_body * self.tip_in_body }
+    }
+
+    /// This limb's part of ẋ and of τ at x, holding what `hold` says from the last evaluation
+    /// that computed it; with `out`, its outputs too (not with a hold).
+    pub fn derivative(
+        &mut self,
+        env: &LimbEnv<'_>,
+        x: &DVec,
+        xd: &mut DVec,
+        tau: &mut DVec,
+        hold: LimbHold,
+        out: Option<(&mut HumanOutputs, usize)>,
+    ) -> Result<(), HumanError> {
+        let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
+        let b = self.block;
+        // Measured inputs: limb base motion and the wrench at the tip point, into the PT1 filters.
+        let measured = (hold != LimbHold::Inputs).then(|| self.measure(env, x));
         let mut y = [0.0; LimbBlock::FILTERED];
-        filter::pt1_rates_and_outputs(entries(x, b.off), &u, env.t_r, entries_mut(xd, b.off), &mut y);
-        let quat_f = filter::normalised(&Vector4::new(y[3], y[4], y[5], y[6]));
-        let pose_f = SpatialTransform::from_quaternion(&quat_f, Vec3::new(y[0], y[1], y[2]));
-        let tw_f = Motion::new(Vec3::new(y[7], y[8], y[9]), Vec3::new(y[10], y[11], y[12]));
-        let acc_f = Motion::new(Vec3::new(y[13], y[14], y[15]), Vec3::new(y[16], y[17], y[18]));
-        let w_f = Force::new(Vec3::new(y[19], y[20], y[21]), Vec3::new(y[22], y[23], y[24]));
-        let base_f = BaseMotion { world_from_base: pose_f, velocity: tw_f, acceleration: acc_f };
+        filter::pt1_rates_and_outputs(entries(x, b.off), &self.u_in, env.t_r, entries_mut(xd, b.off), &mut y);
+        // The filters' outputs feed the feed-forward (and the outputs, at the first stage only).
+        let filtered = (hold == LimbHold::Nothing).then(|| {
+            let quat_f = filter::normalised(&Vector4::new(y[3], y[4], y[5], y[6]));
+            let base_f = BaseMotion {
+                world_from_base: SpatialTransform::from_quaternion(&quat_f, Vec3::new(y[0], y[1], y[2])),
+                velocity: Motion::new(Vec3::new(y[7], y[8], y[9]), Vec3::new(y[10], y[11], y[12])),
+                acceleration: Motion::new(Vec3::new(y[13], y[14], y[15]), Vec3::new(y[16], y[17], y[18])),
+            };
+            (base_f, Force::new(Vec3::new(y[19], y[20], y[21]), Vec3::new(y[22], y[23], y[24])))
+        });
         // Reference filter → q̇_ref, q̈_ref.
         let (r, rd): (&[Real; 7], &[Real; 7]) = (entries(x, b.r()), entries(x, b.rd()));
         let mut qref = Vec7::zeros();
@@ -201,7 +230,7 @@ impl LimbCtl {
         entries_mut::<7>(xd, b.r()).copy_from_slice(rd);
         entries_mut::<7>(xd, b.rd()).copy_from_slice(qddref.as_slice());
         // Inverse-dynamics feed-forward on the limb's own model.
-        if !hold_feed_forward {
+        if let Some((base_f, w_f)) = filtered {
             self.q7.copy_from_slice(qref.as_slice());
             self.v7.copy_from_slice(qdref.as_slice());
             self.a7.copy_from_slice(qddref.as_slice());
@@ -243,7 +272,7 @@ impl LimbCtl {
             tau[self.chain.dofs[j]] = t;
             util[j] = u;
         }
-        if let Some((out, k)) = out {
+        if let (Some((out, k)), Some(m), Some((base_f, w_f))) = (out, measured, filtered) {
             for j in 0..7 {
                 let d = self.chain.dofs[j];
                 out.tau_ff[d] = tau_i[j];
@@ -255,14 +284,14 @@ impl LimbCtl {
             lo.k_a = Mat7::from_row_slice(adaptive.0);
             lo.d_a = Mat7::from_row_slice(adaptive.1);
             lo.gamma = terms.gamma;
-            lo.base_pose = bm.world_from_base;
-            lo.base_pose_filtered = pose_f;
-            lo.base_velocity_filtered = tw_f;
-            lo.base_acceleration_filtered = acc_f;
-            lo.base_acceleration = bm.acceleration;
-            lo.tip_wrench = w_tip;
+            lo.base_pose = m.base.world_from_base;
+            lo.base_pose_filtered = base_f.world_from_base;
+            lo.base_velocity_filtered = base_f.velocity;
+            lo.base_acceleration_filtered = base_f.acceleration;
+            lo.base_acceleration = m.base.acceleration;
+            lo.tip_wrench = m.w_tip;
             lo.tip_wrench_filtered = w_f;
-            lo.tip_pose = world_from_tip_body * self.tip_in_body;
+            lo.tip_pose = m.tip_pose;
         }
         Ok(())
     }

@@ -23,8 +23,8 @@
 //!    limb's base frame (shoulder or hip, at the current torso posture) and solved, warm-started
 //!    from the last q_ik; the result `q_ik` is held until the next IK call (`human/limb.rs`).
 //! 2. The state `x` (`human/layout.rs`: q, q̇, every PT1 filter, K_a, D_a, reference filters) is
-//!    integrated by one of the [`Integrator`]s (RK4, Heun, split, semi-implicit Euler;
-//!    `human/integrate.rs`), the inputs held over the step.
+//!    integrated by one of the [`Integrator`]s (RK4, Heun, Heun with the body held, split,
+//!    semi-implicit Euler; `human/integrate.rs`), the inputs held over the step.
 //!    Its derivative (`human/derivative.rs`):
 //!    - forward kinematics of the skeleton in the seat frame gives each limb's base motion
 //!      (the joint accelerations of the torso are left out of the limb base acceleration: the
@@ -32,8 +32,8 @@
 //!      algebraic loop base motion → τ → q̈ without iterating);
 //!    - each limb: PT1 rates of its base pose, twist, acceleration (gravity folded in) and of
 //!      the wrench at its tip; reference filter rates; τ_I from RNEA on the limb's own model at
-//!      (q_ref, q̇_ref, q̈_ref) with the filtered base motion and tip wrench (Heun evaluates it
-//!      once per step and holds it over its second stage); τ_PD, τ_aPD and
+//!      (q_ref, q̇_ref, q̈_ref) with the filtered base motion and tip wrench (both Heuns evaluate
+//!      it once per step and hold it over their second stage); τ_PD, τ_aPD and
 //!      K̇_a, Ḋ_a from [`crate::control::adaptive_terms`]; τ limited per joint and direction ×
 //!      strength; a saturated joint stops learning and only forgets
 //!      ([`crate::control::freeze_learning`]);
@@ -42,7 +42,9 @@
 //!    - passive joint limits: beyond its range of motion a joint meets a critically damped
 //!      spring (tissues; not subject to the muscle torque limits);
 //!    - ABA on the whole skeleton with τ + τ_passive, the seat motion and the external wrenches,
-//!      and the wrench the seat transmits ([`crate::algo::base_wrench`]).
+//!      and the wrench the seat transmits ([`crate::algo::base_wrench`]); Heun with the body
+//!      held updates the first stage's ABA for its second stage's torques instead
+//!      ([`Integrator::HeunHeldBody`]).
 //! 3. Outputs are evaluated at the start of the step (first stage); the seat reaction is the
 //!    stages' wrenches averaged with the integrator's weights.
 //!
@@ -174,6 +176,8 @@ pub struct Human {
     zeros: DVec,
     tau: DVec,
     tau_total: DVec,
+    /// The torques of the last ABA (`Stage::LaterHeldBody` updates its result for the change).
+    tau_aba: DVec,
     q_ref_full: DVec,
     fext_full: Vec<Force>,
     q_s: DVec,

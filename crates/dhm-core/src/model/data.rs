@@ -33,6 +33,11 @@ pub struct Data {
     pub d: Vec<Real>,
     /// `u = τ − sᵀ pA` per body (ABA).
     pub u: Vec<Real>,
+    /// Changes of `pA`, `u` and the body accelerations for a change of the torques after an
+    /// ABA (its linear update, `algo::aba`).
+    pub(crate) dpa: Vec<Force>,
+    pub(crate) du: Vec<Real>,
+    pub(crate) da: Vec<Motion>,
     /// The form of each body's `parent_from_body` rotation (ABA).
     pub(crate) aba_rotation: Vec<JointRotation>,
     /// Composite rigid-body inertias (CRBA), body frames.
@@ -77,6 +82,9 @@ impl Data {
             u_vec: vec![Vec6::zeros(); nb],
             d: vec![0.0; nb],
             u: vec![0.0; nb],
+            dpa: vec![Force::zero(); nb],
+            du: vec![0.0; nb],
+            da: vec![Motion::zero(); nb],
             aba_rotation: vec![JointRotation::General; nb],
             composite: vec![Inertia::zero(); nb],
             crb_inertia: vec![OriginInertia::default(); nb],

@@ -387,14 +387,14 @@ class Human:
     def v(self) -> NDArray[np.float64]:
         """Joint rates now [rad/s], shape (nv,)."""
     @property
-    def integrator(self) -> Literal["rk4", "heun", "semi_implicit_euler", "split"]:
+    def integrator(self) -> Literal["rk4", "heun", "heun_held_body", "semi_implicit_euler", "split"]:
         """The integrator."""
     @property
     def ik_every(self) -> int:
         """The IK runs every `ik_every` steps."""
     def reset(self, seat: SeatMotion | None = None) -> None:
         """Resets to rest in the rest posture at t = 0, filters settled on `seat` (default: at rest in gravity)."""
-    def set_integrator(self, integrator: Literal["rk4", "heun", "semi_implicit_euler", "split"]) -> None:
+    def set_integrator(self, integrator: Literal["rk4", "heun", "heun_held_body", "semi_implicit_euler", "split"]) -> None:
         """Selects the integrator (default 'rk4')."""
     def set_ik_every(self, n: int) -> None:
         """Runs the IK every `n` steps (n ≥ 1)."""

@@ -278,6 +278,7 @@ fn integrator_name(i: Integrator) -> &'static str {
         Integrator::SemiImplicitEuler => "semi_implicit_euler",
         Integrator::Split => "split",
         Integrator::Heun => "heun",
+        Integrator::HeunHeldBody => "heun_held_body",
     }
 }
 
@@ -404,8 +405,9 @@ impl Human {
 
     /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default), `'heun'`
     /// (Runge–Kutta 2: two evaluations per step, the second with each limb's inverse-dynamics
-    /// feed-forward held from the first),
-    /// `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
+    /// feed-forward held from the first), `'heun_held_body'` (Heun for every torque and controller
+    /// state, the skeleton's kinematics, inertia and bias forces held over the second evaluation:
+    /// one ABA per step), `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
     /// `'split'` (one evaluation per step: the skeleton semi-implicit, the linear filters exact
     /// for inputs held over the step, K_a and D_a explicit Euler).
     fn set_integrator(&mut self, integrator: &str) -> PyResult<()> {
@@ -414,7 +416,13 @@ impl Human {
             "semi_implicit_euler" => Integrator::SemiImplicitEuler,
             "split" => Integrator::Split,
             "heun" => Integrator::Heun,
-            _ => return Err(error(Kind::Data, format!("integrator: expected 'rk4', 'heun', 'semi_implicit_euler' or 'split', got '{integrator}'"))),
+            "heun_held_body" => Integrator::HeunHeldBody,
+            _ => {
+                return Err(error(
+                    Kind::Data,
+                    format!("integrator: expected 'rk4', 'heun', 'heun_held_body', 'semi_implicit_euler' or 'split', got '{integrator}'"),
+                ))
+            }
         };
         self.inner.set_integrator(self.integrator);
         Ok(())
