@@ -28,8 +28,8 @@ pub enum Integrator {
     /// Heun's method for the controller, explicit Euler for the rigid body: the second
     /// evaluation (`Stage::LaterHeldBody`) evaluates every torque (PD, adaptive, posture,
     /// passive limits, torque limits) and every controller state's rate anew, and holds from
-    /// the first the skeleton's kinematics, its inertia and bias forces (`q̈₂ = q̈₁ + M(q₁)⁻¹ (τ₂
-    /// − τ₁)`), the external wrenches and the limbs' measured inputs. What is held changes with
+    /// the first the skeleton's kinematics, its inertia and bias forces (`q̈₂ = q̈₁ + M⁻¹ (τ₂ −
+    /// τ₁)`, M at the first stage's q), the external wrenches and the limbs' measured inputs. What is held changes with
     /// the posture and its rates (the body's own time scales); what is stiff at 1 kHz (the
     /// joints' damping, the passive limits) is in the torques.
     HeunHeldBody,
