@@ -141,14 +141,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             Some(p) => data.a[p.0],
             None => base.acceleration,
         };
-        let x = &data.parent_from_body[i];
-        let xa = match data.aba_rotation[i] {
-            JointRotation::AboutX => x.inv_act_motion_about::<0>(&ap),
-            JointRotation::AboutY => x.inv_act_motion_about::<1>(&ap),
-            JointRotation::AboutZ => x.inv_act_motion_about::<2>(&ap),
-            JointRotation::General => x.inv_act_motion(&ap),
-        };
-        let mut ai = xa + data.c[i];
+        let mut ai = data.aba_rotation[i].inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) / data.d[i];
             data.ddq[d] = qdd;
@@ -178,29 +171,13 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             dpa += data.u_vec[i] * (du / data.d[i]);
         }
         if let Some(p) = b.parent {
-            let x = &data.parent_from_body[i];
-            let dpa = Force::from_vec6(&dpa);
-            let moved = match data.aba_rotation[i] {
-                JointRotation::AboutX => x.act_force_about::<0>(&dpa),
-                JointRotation::AboutY => x.act_force_about::<1>(&dpa),
-                JointRotation::AboutZ => x.act_force_about::<2>(&dpa),
-                JointRotation::General => x.act_force(&dpa),
-            };
+            let moved = data.aba_rotation[i].act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
             data.dpa[p.0] += moved;
         }
     }
     for (i, b) in bodies.iter().enumerate() {
         let mut da = match b.parent {
-            Some(p) => {
-                let x = &data.parent_from_body[i];
-                let ap = &data.da[p.0];
-                match data.aba_rotation[i] {
-                    JointRotation::AboutX => x.inv_act_motion_about::<0>(ap),
-                    JointRotation::AboutY => x.inv_act_motion_about::<1>(ap),
-                    JointRotation::AboutZ => x.inv_act_motion_about::<2>(ap),
-                    JointRotation::General => x.inv_act_motion(ap),
-                }
-            }
+            Some(p) => data.aba_rotation[i].inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {

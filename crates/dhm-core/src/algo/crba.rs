@@ -26,7 +26,7 @@ use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DMat, DVec, Mat3, Real, Vec3};
 use crate::model::{BaseMotion, BodyId, Data, Model};
-use crate::spatial::{rotate_about, Force, Inertia, SpatialTransform};
+use crate::spatial::{rotate_about, Force, Inertia, Motion, SpatialTransform};
 
 /// A rigid-body (or composite) inertia about its frame's origin in the ten numbers that add
 /// (RBDA §2.13): mass m \[kg\], first moment `h = m c` [kg·m] and rotational inertia about the
@@ -191,6 +191,30 @@ pub(crate) enum JointRotation {
     AboutY,
     /// A rotation about z.
     AboutZ,
+}
+
+impl JointRotation {
+    /// `x⁻¹ m` (a parent's motion into the body frame) on the products this form needs.
+    #[inline]
+    pub(crate) fn inv_act_motion(self, x: &SpatialTransform, m: &Motion) -> Motion {
+        match self {
+            JointRotation::AboutX => x.inv_act_motion_about::<0>(m),
+            JointRotation::AboutY => x.inv_act_motion_about::<1>(m),
+            JointRotation::AboutZ => x.inv_act_motion_about::<2>(m),
+            JointRotation::General => x.inv_act_motion(m),
+        }
+    }
+
+    /// `x f` (a body's force into the parent frame) on the products this form needs.
+    #[inline]
+    pub(crate) fn act_force(self, x: &SpatialTransform, f: &Force) -> Force {
+        match self {
+            JointRotation::AboutX => x.act_force_about::<0>(f),
+            JointRotation::AboutY => x.act_force_about::<1>(f),
+            JointRotation::AboutZ => x.act_force_about::<2>(f),
+            JointRotation::General => x.act_force(f),
+        }
+    }
 }
 
 /// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`
