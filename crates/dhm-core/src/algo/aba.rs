@@ -14,7 +14,7 @@
 //! plane, and its transforms of `Ia`, `pa` and `a` touch that plane only (the products of the
 //! general forms without their exact zeros).
 
-use super::crba::{coordinate_axis, rotation_form, JointRotation};
+use super::crba::{coordinate_axis, JointRotation};
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DVec, Mat6, Real, Vec3, Vec6};
@@ -65,6 +65,8 @@ pub(crate) fn aba_after_kinematics<'a>(
 /// The three passes of ABA from the poses `data.parent_from_body` and twists `data.v`.
 fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: &DVec, fext: Option<&[Force]>) {
     let bodies = model.bodies();
+    // Slices: a DVec's index costs several times a slice's.
+    let (v, tau) = (v.as_slice(), tau.as_slice());
     for (i, b) in bodies.iter().enumerate() {
         let vi = data.v[i];
         let axis = joint_axis(&b.joint.kind);
@@ -72,7 +74,6 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             (Some(d), Some(ax)) => velocity_product(&vi, ax, v[d]),
             _ => Motion::zero(),
         };
-        data.aba_rotation[i] = rotation_form(axis, &data.parent_from_body[i].rotation);
         // A massless body (the intermediate bodies of a multi-axis joint) starts from zero: the
         // products with its zero inertia left out (only the sign of an exact zero may differ).
         let mut pa = if b.inertia.is_massless() {
@@ -116,7 +117,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             let x = &data.parent_from_body[i];
             let pa_pass = Force::from_vec6(&pa_pass);
             let (ia_p, pa_p) = (&mut data.ia[p.0], &mut data.pa[p.0]);
-            match data.aba_rotation[i] {
+            match b.rotation {
                 JointRotation::AboutX => {
                     ia_pass.add_moved_about::<0>(x, ia_p);
                     *pa_p += x.act_force_about::<0>(&pa_pass);
@@ -141,10 +142,10 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             Some(p) => data.a[p.0],
             None => base.acceleration,
         };
-        let mut ai = data.aba_rotation[i].inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
+        let mut ai = b.rotation.inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) / data.d[i];
-            data.ddq[d] = qdd;
+            data.ddq.as_mut_slice()[d] = qdd;
             ai.angular += ax * qdd;
         }
         data.a[i] = ai;
@@ -159,6 +160,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
 /// length nv (not checked: a crate-internal caller passes its own model's torques).
 pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     let bodies = model.bodies();
+    let dtau = dtau.as_slice();
     for f in data.dpa.iter_mut() {
         *f = Force::zero();
     }
@@ -171,18 +173,18 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             dpa += data.u_vec[i] * (du / data.d[i]);
         }
         if let Some(p) = b.parent {
-            let moved = data.aba_rotation[i].act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
+            let moved = b.rotation.act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
             data.dpa[p.0] += moved;
         }
     }
     for (i, b) in bodies.iter().enumerate() {
         let mut da = match b.parent {
-            Some(p) => data.aba_rotation[i].inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
+            Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) / data.d[i];
-            data.ddq[d] += dqdd;
+            data.ddq.as_mut_slice()[d] += dqdd;
             data.u[i] += data.du[i];
             da.angular += ax * dqdd;
         }

@@ -22,6 +22,7 @@
 //! | `a` | joint axis (the angular part of `s`) |
 //! | `x` | `parent_from_body` `(R, t)` |
 
+use super::kinematics::joint_transform;
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DMat, DVec, Mat3, Real, Vec3};
@@ -217,15 +218,6 @@ impl JointRotation {
     }
 }
 
-/// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`
-/// (`kinematics::joint_transform`), and the form of its rotation ([`rotation_form`]).
-#[inline]
-fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
-    let x = super::kinematics::joint_transform(placement, Some(a), q);
-    let form = rotation_form(Some(a), &x.rotation);
-    (x, form)
-}
-
 /// The index K of a coordinate axis `a = ±e_K` (every joint of the built-in human).
 #[inline]
 pub(crate) fn coordinate_axis(a: &Vec3) -> Option<usize> {
@@ -240,7 +232,9 @@ pub(crate) fn coordinate_axis(a: &Vec3) -> Option<usize> {
 /// The form of a body's `parent_from_body` rotation `r`, for a joint about `axis`: about the
 /// coordinate axis K when the axis is `±e_K` and row and column K of `r` are those of the identity
 /// (a placement without rotation), so that its transforms skip the exact zeros; general otherwise
-/// (fixed joints, and a non-finite rotation, whose NaN then spreads as before).
+/// (fixed joints). Row and column K of `placement · Rot(±e_K, q)` are the placement's at every
+/// finite q, so the model's build evaluates this once per body on the placement
+/// (`Body::rotation`); at a non-finite q the plane's entries are NaN and spread from there.
 #[inline]
 pub(crate) fn rotation_form(axis: Option<&Vec3>, r: &Mat3) -> JointRotation {
     match axis.and_then(coordinate_axis) {
@@ -352,18 +346,19 @@ pub fn composite_inertias(model: &Model, data: &mut Data, world_from_base: &Spat
 pub(crate) fn composite_inertias_since(model: &Model, data: &mut Data, world_from_base: &SpatialTransform, q: &DVec, q_prev: &DVec) -> Result<(), DimError> {
     check_q(model, q)?;
     check_q(model, q_prev)?;
-    if q_prev.iter().any(|x| x.is_nan()) {
+    if q_prev.as_slice().iter().any(|x| x.is_nan()) {
         return composite_inertias(model, data, world_from_base, q);
     }
+    // Slices: a DVec's index costs several times a slice's.
+    let (q, q_prev) = (q.as_slice(), q_prev.as_slice());
     let bodies = model.bodies();
     // `crb_dirty[i]`: body i's pose changes (its joint or an ancestor's moved); `composite_dirty`:
     // its composite does (a joint below it moved).
     for (i, b) in bodies.iter().enumerate() {
         let moved = match (b.dof, joint_axis(&b.joint.kind)) {
             (Some(d), Some(a)) if q[d] != q_prev[d] => {
-                let (x, form) = revolute_transform(&b.joint.parent_from_joint, a, q[d]);
-                data.parent_from_body[i] = x;
-                data.crb_rotation[i] = form;
+                data.parent_from_body[i] = joint_transform(&b.joint.parent_from_joint, Some(a), q[d]);
+                data.crb_rotation[i] = b.rotation;
                 true
             }
             _ => false,
@@ -410,12 +405,11 @@ pub(crate) fn composite_inertias_since(model: &Model, data: &mut Data, world_fro
 /// own inertia as the start of its composite.
 fn init_bodies(model: &Model, data: &mut Data, q: &DVec, planar: bool) {
     for (i, b) in model.bodies().iter().enumerate() {
-        let (x, form) = match (b.dof, joint_axis(&b.joint.kind)) {
-            (Some(d), Some(a)) => revolute_transform(&b.joint.parent_from_joint, a, q[d]),
-            _ => (b.joint.parent_from_joint, JointRotation::General),
+        data.parent_from_body[i] = match (b.dof, joint_axis(&b.joint.kind)) {
+            (Some(d), Some(a)) => joint_transform(&b.joint.parent_from_joint, Some(a), q[d]),
+            _ => b.joint.parent_from_joint,
         };
-        data.parent_from_body[i] = x;
-        data.crb_rotation[i] = if planar { form } else { JointRotation::General };
+        data.crb_rotation[i] = if planar { b.rotation } else { JointRotation::General };
         data.crb_inertia[i] = OriginInertia::from_inertia(&b.inertia);
     }
 }
@@ -464,6 +458,13 @@ mod tests {
         v
     }
 
+    /// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`, and the form
+    /// of that rotation.
+    fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
+        let x = joint_transform(placement, Some(a), q);
+        (x, rotation_form(Some(a), &x.rotation))
+    }
+
     #[test]
     fn revolute_transform_is_the_placement_times_rodrigues_products() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -481,6 +482,8 @@ mod tests {
                     assert!(x.rotation == x_ref.rotation && x.translation == x_ref.translation, "axis {a:?}, q {q}: {x:?} vs {x_ref:?}");
                     let planar = coordinate_axis && placement.rotation == Mat3::identity();
                     assert_eq!(form != JointRotation::General, planar, "axis {a:?}");
+                    // The form at every q is the placement's (what a built body holds).
+                    assert_eq!(form, rotation_form(Some(&a), &placement.rotation), "axis {a:?}, q {q}");
                 }
             }
         }

@@ -6,11 +6,11 @@
 //!
 //! For a joint about a coordinate axis `±e_K` whose placement has no rotation (every joint of
 //! the built-in human), `parent_from_body` rotates in one coordinate plane
-//! (`crba::rotation_form`): the world pose, `x⁻¹` and the joint's terms then take the products
+//! (`crba::rotation_form`, which the model's build fixes per body from the placement): the world pose, `x⁻¹` and the joint's terms then take the products
 //! of that plane only, the general products without their exact zeros (the same roundings; only
 //! the sign of an exact zero may differ).
 
-use super::crba::{rotation_form, JointRotation};
+use super::crba::JointRotation;
 use super::{axis_motion, check_q, check_v, joint_axis};
 use crate::error::DimError;
 use crate::math::{DVec, Mat3, Real, Vec3};
@@ -57,7 +57,7 @@ pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, 
     let axis = joint_axis(&b.joint.kind);
     let qi = b.dof.map_or(0.0, |d| q[d]);
     let x = joint_transform(&b.joint.parent_from_joint, axis, qi);
-    let form = rotation_form(axis, &x.rotation);
+    let form = b.rotation;
     data.parent_from_body[i] = x;
     let world_from_parent = match b.parent {
         Some(p) => &data.world_from_body[p.0],
@@ -130,6 +130,7 @@ pub(crate) fn forward_kinematics_acc_on_poses(model: &Model, data: &mut Data, ba
 
 /// `data.v` from the poses `data.parent_from_body`.
 fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
+    let v = v.as_slice();
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
@@ -137,7 +138,7 @@ fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
             Some(p) => &data.v[p.0],
             None => &base.velocity,
         };
-        let mut vi = match rotation_form(axis, &x.rotation) {
+        let mut vi = match b.rotation {
             JointRotation::AboutX => x.inv_act_motion_about::<0>(vp),
             JointRotation::AboutY => x.inv_act_motion_about::<1>(vp),
             JointRotation::AboutZ => x.inv_act_motion_about::<2>(vp),
@@ -152,6 +153,8 @@ fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
 
 /// `data.v` and `data.a` from the poses `data.parent_from_body`, in one pass over the bodies.
 fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) {
+    // Slices: a DVec's index costs several times a slice's.
+    let (v, a) = (v.as_slice(), a.as_slice());
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
@@ -159,7 +162,7 @@ fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v
             Some(p) => (&data.v[p.0], &data.a[p.0]),
             None => (&base.velocity, &base.acceleration),
         };
-        let form = rotation_form(axis, &x.rotation);
+        let form = b.rotation;
         let (mut vi, mut ai) = match form {
             JointRotation::AboutX => (x.inv_act_motion_about::<0>(vp), x.inv_act_motion_about::<0>(ap)),
             JointRotation::AboutY => (x.inv_act_motion_about::<1>(vp), x.inv_act_motion_about::<1>(ap)),

@@ -10,7 +10,7 @@
 //! (the general products without their exact zeros, so the same roundings). A massless body
 //! (the intermediate bodies of a multi-axis joint) has `fᵢ = 0` without the products.
 
-use super::crba::{rotation_form, JointRotation};
+use super::crba::JointRotation;
 use super::kinematics::{add_joint_motion_about, pose_body};
 use super::{check_fext, check_q, check_v, joint_axis};
 use crate::error::DimError;
@@ -58,11 +58,13 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
     if let Some(a) = a {
         check_v(model, "a", a)?;
     }
+    // Slices: a DVec's index costs several times a slice's.
+    let (v, a) = (v.as_slice(), a.map(|a| a.as_slice()));
     for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
         let (x, form) = match q {
             Some(q) => pose_body(data, base, i, b, q),
-            None => (data.parent_from_body[i], rotation_form(ax, &data.parent_from_body[i].rotation)),
+            None => (data.parent_from_body[i], b.rotation),
         };
         let (vp, ap) = match b.parent {
             Some(p) => (data.v[p.0], data.a[p.0]),

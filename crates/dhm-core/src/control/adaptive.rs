@@ -92,7 +92,8 @@ pub fn adaptive_terms_within(g: &LimbGains, bounds: &AdaptiveBounds, e: &Vec7, e
 #[inline(always)]
 fn projected_rate(learn: Real, m: Real, gamma: Real, q_r: Real, bound: Real) -> Real {
     let rate = (learn - m * gamma) * q_r;
-    if m.abs() >= bound && rate * m > 0.0 {
+    // `&`, not `&&`: both tests always, a select rather than a branch (the same value).
+    if (m.abs() >= bound) & (rate * m > 0.0) {
         0.0
     } else {
         rate
@@ -136,9 +137,13 @@ pub(crate) fn adaptive_terms_row_major(
             d_ed += d_row[c] * ed[c];
         }
         tau_apd[r] = k_e + d_ed;
+        // Row r of the bounds is their column r (they are symmetric bit for bit: `√(K_r K_c)`),
+        // contiguous in nalgebra's column-major storage.
+        let (k_bound, d_bound) = (&bounds.k_a.as_slice()[7 * r..7 * r + 7], &bounds.d_a.as_slice()[7 * r..7 * r + 7]);
+        let (k_rate, d_rate) = (&mut k_a_rate[7 * r..7 * r + 7], &mut d_a_rate[7 * r..7 * r + 7]);
         for c in 0..7 {
-            k_a_rate[7 * r + c] = projected_rate(track[r] * e[c], k_row[c], gamma, g.q_p[r], bounds.k_a[(r, c)]);
-            d_a_rate[7 * r + c] = projected_rate(track[r] * ed[c], d_row[c], gamma, g.q_d[r], bounds.d_a[(r, c)]);
+            k_rate[c] = projected_rate(track[r] * e[c], k_row[c], gamma, g.q_p[r], k_bound[c]);
+            d_rate[c] = projected_rate(track[r] * ed[c], d_row[c], gamma, g.q_d[r], d_bound[c]);
         }
     }
     RowMajorTerms { tau_pd, tau_apd, gamma }

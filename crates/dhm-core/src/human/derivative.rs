@@ -7,7 +7,7 @@ use super::limb::{LimbEnv, LimbHold};
 use super::{ExternalWrench, Human, HumanError};
 use crate::algo;
 use crate::control::{filter, limit_torque};
-use crate::math::{DVec, Vec3};
+use crate::math::{DVec, Real, Vec3};
 use crate::model::BaseMotion;
 use crate::spatial::{Force, Motion, SpatialTransform};
 
@@ -17,6 +17,11 @@ pub(super) struct StageInputs<'a> {
     pub seat: BaseMotion,
     pub wrenches: &'a [ExternalWrench],
     pub sensed: &'a [Option<Force>; 4],
+}
+
+/// The first `n` entries of `x` as a slice.
+fn lanes(x: &DVec, n: usize) -> &[Real] {
+    &x.as_slice()[..n]
 }
 
 fn dim(e: crate::DimError) -> HumanError {
@@ -54,7 +59,7 @@ impl Human {
         // first stage) their poses are this stage's. Holding the body, the kinematics and the
         // external wrenches in body frames stay the last evaluation's.
         if !held_body {
-            if *q == self.kin_q {
+            if q.as_slice() == self.kin_q.as_slice() {
                 self.data.parent_from_body.copy_from_slice(&self.kin.parent_from_body);
                 self.data.world_from_body.copy_from_slice(&self.kin.world_from_body);
                 algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
@@ -93,11 +98,12 @@ impl Human {
         let u_tw = inp.seat.velocity.to_vec6();
         let u_acc = inp.seat.acceleration.to_vec6();
         let mut y = [0.0; 12];
+        let (xs, xds) = (&x.as_slice()[so..so + 12], &mut xd.as_mut_slice()[so..so + 12]);
         for i in 0..6 {
-            xd[so + i] = filter::pt1_rate(x[so + i], u_tw[i], t_r);
-            xd[so + 6 + i] = filter::pt1_rate(x[so + 6 + i], u_acc[i], t_r);
-            y[i] = filter::pt1_output(x[so + i], u_tw[i], t_r);
-            y[6 + i] = filter::pt1_output(x[so + 6 + i], u_acc[i], t_r);
+            xds[i] = filter::pt1_rate(xs[i], u_tw[i], t_r);
+            xds[6 + i] = filter::pt1_rate(xs[6 + i], u_acc[i], t_r);
+            y[i] = filter::pt1_output(xs[i], u_tw[i], t_r);
+            y[6 + i] = filter::pt1_output(xs[6 + i], u_acc[i], t_r);
         }
         let seat_f = BaseMotion {
             velocity: Motion::new(Vec3::new(y[0], y[1], y[2]), Vec3::new(y[3], y[4], y[5])),
@@ -109,7 +115,7 @@ impl Human {
         // inertia of what it carries (`algo::composite_inertias`), computed once per reference
         // posture instead of a whole-body RNEA per stage.
         // Only the arms' reference posture changes in a step: the update recomputes what they move.
-        if self.ref_inertia_q != self.q_ref_full {
+        if self.ref_inertia_q.as_slice() != self.q_ref_full.as_slice() {
             algo::crba::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
                 .map_err(dim)?;
             self.ref_inertia_q.copy_from(&self.q_ref_full);
@@ -121,32 +127,38 @@ impl Human {
             let ic = &self.data_ref.composite[i];
             let f = ic.mul_motion(&ai) + vi.cross_force(&ic.mul_motion(&vi));
             let g_ff = algo::joint_axis(&model.dof_joint(d).kind).map_or(0.0, |a| a.dot(&f.angular));
-            let e = self.q_ref_full[d] - q[d];
-            let ed = -v[d];
-            let pd = self.posture_k[k] * e + self.posture_d[k] * ed;
+            let e = self.q_ref_full.as_slice()[d] - q.as_slice()[d];
+            let ed = -v.as_slice()[d];
+            let pd = self.posture_k.as_slice()[k] * e + self.posture_d.as_slice()[k] * ed;
             let raw = g_ff + pd;
-            let (t, util) = limit_torque(raw, self.tau_lo[d], self.tau_hi[d]);
-            self.tau[d] = t;
+            let (t, util) = limit_torque(raw, self.tau_lo.as_slice()[d], self.tau_hi.as_slice()[d]);
+            self.tau.as_mut_slice()[d] = t;
             if capture {
-                self.out.tau_ff[d] = g_ff;
-                self.out.tau_pd[d] = pd;
-                self.out.tau_apd[d] = 0.0;
-                self.out.utilisation[d] = util;
+                let out = &mut self.out;
+                out.tau_ff.as_mut_slice()[d] = g_ff;
+                out.tau_pd.as_mut_slice()[d] = pd;
+                out.tau_apd.as_mut_slice()[d] = 0.0;
+                out.utilisation.as_mut_slice()[d] = util;
             }
         }
         // Passive joint limits (not subject to the muscle torque limits), then forward dynamics.
+        // On slices of length nv (a DVec's index costs several times a slice's).
+        let (qs, vs, tau) = (lanes(q, nv), lanes(v, nv), lanes(&self.tau, nv));
+        let (q_min, q_max, pk, pd) = (lanes(&self.q_min, nv), lanes(&self.q_max, nv), lanes(&self.passive_k, nv), lanes(&self.passive_d, nv));
+        let tau_total = &mut self.tau_total.as_mut_slice()[..nv];
+        let tau_passive = &mut self.out.tau_passive.as_mut_slice()[..nv];
         for d in 0..nv {
-            let over = if q[d] > self.q_max[d] {
-                q[d] - self.q_max[d]
-            } else if q[d] < self.q_min[d] {
-                q[d] - self.q_min[d]
+            let over = if qs[d] > q_max[d] {
+                qs[d] - q_max[d]
+            } else if qs[d] < q_min[d] {
+                qs[d] - q_min[d]
             } else {
                 0.0
             };
-            let passive = if over != 0.0 { -self.passive_k[d] * over - self.passive_d[d] * v[d] } else { 0.0 };
-            self.tau_total[d] = self.tau[d] + passive;
+            let passive = if over != 0.0 { -pk[d] * over - pd[d] * vs[d] } else { 0.0 };
+            tau_total[d] = tau[d] + passive;
             if capture {
-                self.out.tau_passive[d] = passive;
+                tau_passive[d] = passive;
             }
         }
         let ddq = if held_body {

@@ -126,45 +126,72 @@ impl Integrator {
         filters: &LinearFilters<'_>,
         x: &mut DVec,
         stages: &mut Stages,
-        mut f: impl FnMut(&DVec, &mut DVec, Stage) -> Result<Force, E>,
+        f: impl FnMut(&DVec, &mut DVec, Stage) -> Result<Force, E>,
     ) -> Result<Force, E> {
         let Stages { k, xtmp, x0 } = stages;
-        x0.copy_from(x);
+        // x0 takes the start (a swap, not a copy); x, the buffer of the last step's start, is
+        // written whole from x0 and the stages below, or restored from x0 on an error.
+        std::mem::swap(x, x0);
+        let r = self.stages(dt, nv, filters, x0, k, xtmp, x, f);
+        if r.is_err() {
+            x.copy_from(x0);
+        }
+        r
+    }
+
+    /// The stages of [`Self::advance`] from `x0`, and the new state into `x` (every entry).
+    /// Each update is one pass over the entries, its terms added in the order of successive
+    /// `axpy` calls (so the same roundings).
+    #[allow(clippy::too_many_arguments)]
+    fn stages<E>(
+        self,
+        dt: Real,
+        nv: usize,
+        filters: &LinearFilters<'_>,
+        x0: &DVec,
+        k: &mut [DVec; 4],
+        xtmp: &mut DVec,
+        x: &mut DVec,
+        mut f: impl FnMut(&DVec, &mut DVec, Stage) -> Result<Force, E>,
+    ) -> Result<Force, E> {
+        // `out = x0 + h·k`, entry by entry.
+        fn euler(out: &mut DVec, x0: &DVec, h: Real, k: &DVec) {
+            for ((o, a), b) in out.as_mut_slice().iter_mut().zip(x0.as_slice()).zip(k.as_slice()) {
+                *o = a + h * b;
+            }
+        }
         let [k1, k2, k3, k4] = k;
         let w1 = f(x0, k1, Stage::First)?;
         match self {
             Integrator::Rk4 => {
-                xtmp.copy_from(x0);
-                xtmp.axpy(dt / 2.0, k1, 1.0);
+                euler(xtmp, x0, dt / 2.0, k1);
                 let w2 = f(xtmp, k2, Stage::Later)?;
-                xtmp.copy_from(x0);
-                xtmp.axpy(dt / 2.0, k2, 1.0);
+                euler(xtmp, x0, dt / 2.0, k2);
                 let w3 = f(xtmp, k3, Stage::Later)?;
-                xtmp.copy_from(x0);
-                xtmp.axpy(dt, k3, 1.0);
+                euler(xtmp, x0, dt, k3);
                 let w4 = f(xtmp, k4, Stage::Later)?;
-                x.axpy(dt / 6.0, k1, 1.0);
-                x.axpy(dt / 3.0, k2, 1.0);
-                x.axpy(dt / 3.0, k3, 1.0);
-                x.axpy(dt / 6.0, k4, 1.0);
+                let (a, b) = (dt / 6.0, dt / 3.0);
+                let (x0, k1, k2, k3, k4) = (x0.as_slice(), k1.as_slice(), k2.as_slice(), k3.as_slice(), k4.as_slice());
+                for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
+                    *xi = x0[i] + a * k1[i] + b * k2[i] + b * k3[i] + a * k4[i];
+                }
                 Ok((w1 + w4) * (1.0 / 6.0) + (w2 + w3) * (1.0 / 3.0))
             }
             Integrator::Heun | Integrator::HeunHeldBody => {
-                xtmp.copy_from(x0);
-                xtmp.axpy(dt, k1, 1.0);
+                euler(xtmp, x0, dt, k1);
                 let later = if self == Integrator::Heun { Stage::LaterHeldFeedForward } else { Stage::LaterHeldBody };
                 let w2 = f(xtmp, k2, later)?;
-                x.axpy(dt / 2.0, k1, 1.0);
-                x.axpy(dt / 2.0, k2, 1.0);
+                let h = dt / 2.0;
+                for (((xi, a), b), c) in x.as_mut_slice().iter_mut().zip(x0.as_slice()).zip(k1.as_slice()).zip(k2.as_slice()) {
+                    *xi = a + h * b + h * c;
+                }
                 Ok((w1 + w2) * 0.5)
             }
             Integrator::SemiImplicitEuler | Integrator::Split => {
                 // v first, then q with the new v; the rest explicit Euler.
-                for i in nv..x.len() {
-                    x[i] += dt * k1[i];
-                }
+                euler(x, x0, dt, k1);
                 for i in 0..nv {
-                    x[i] += dt * x[nv + i];
+                    x[i] = x0[i] + dt * x[nv + i];
                 }
                 if self == Integrator::Split {
                     filters.exact(dt, x0, k1, x);

@@ -220,12 +220,14 @@ impl LimbCtl {
         let mut qddref = Vec7::zeros();
         let mut qm = Vec7::zeros();
         let mut vm = Vec7::zeros();
+        // Slices: a DVec's index costs several times a slice's.
+        let (q_ik, q, v) = (env.q_ik.as_slice(), env.q.as_slice(), env.v.as_slice());
         for j in 0..7 {
             let d = self.chain.dofs[j];
-            qref[j] = env.q_ik[d];
+            qref[j] = q_ik[d];
             qddref[j] = filter::reference_accel(r[j], rd[j], qref[j], env.w_r);
-            qm[j] = env.q[d];
-            vm[j] = env.v[d];
+            qm[j] = q[d];
+            vm[j] = v[d];
         }
         entries_mut::<7>(xd, b.r()).copy_from_slice(rd);
         entries_mut::<7>(xd, b.rd()).copy_from_slice(qddref.as_slice());
@@ -240,12 +242,19 @@ impl LimbCtl {
             // The poses are at q_ik, which the IK changes at most once per step: kept from the last
             // stage while it holds.
             let base_at_identity = BaseMotion { world_from_base: SpatialTransform::identity(), ..base_f };
-            if self.posed_at.as_slice() == self.q7.as_slice() {
-                algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
-            } else {
-                algo::rnea::rnea_forward(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7, &self.v7, Some(&self.a7)).map_err(dim)?;
+            if self.posed_at.as_slice() != self.q7.as_slice() {
+                // The IK's model is this limb's, its base at identity too: the poses of its last
+                // forward kinematics, when at q_ik (its last iterate), are these.
+                match self.ik.poses_at(&qref) {
+                    Some(ik) => {
+                        self.sub_data.parent_from_body.copy_from_slice(&ik.parent_from_body);
+                        self.sub_data.world_from_body.copy_from_slice(&ik.world_from_body);
+                    }
+                    None => algo::forward_kinematics(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7).map_err(dim)?,
+                }
                 self.posed_at.copy_from(&self.q7);
             }
+            algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
             let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
             let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
             let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);
@@ -269,16 +278,16 @@ impl LimbCtl {
             if t != raw {
                 freeze_learning_row_major(j, &self.gains, terms.gamma, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
             }
-            tau[self.chain.dofs[j]] = t;
+            tau.as_mut_slice()[self.chain.dofs[j]] = t;
             util[j] = u;
         }
         if let (Some((out, k)), Some(m), Some((base_f, w_f))) = (out, measured, filtered) {
             for j in 0..7 {
                 let d = self.chain.dofs[j];
-                out.tau_ff[d] = tau_i[j];
-                out.tau_pd[d] = terms.tau_pd[j];
-                out.tau_apd[d] = terms.tau_apd[j];
-                out.utilisation[d] = util[j];
+                out.tau_ff.as_mut_slice()[d] = tau_i[j];
+                out.tau_pd.as_mut_slice()[d] = terms.tau_pd[j];
+                out.tau_apd.as_mut_slice()[d] = terms.tau_apd[j];
+                out.utilisation.as_mut_slice()[d] = util[j];
             }
             let lo = &mut out.limbs[k];
             lo.k_a = Mat7::from_row_slice(adaptive.0);

@@ -398,10 +398,8 @@ impl Human {
                     None => Ok(reaction),
                 }
             }
-            Err(e) => {
-                x.copy_from(x0);
-                Err(e)
-            }
+            // `advance` left x as it was.
+            Err(e) => Err(e),
         };
         self.state.x = x;
         self.stages = stages;

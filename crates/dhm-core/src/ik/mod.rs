@@ -299,6 +299,12 @@ impl LimbIk {
         let _ = forward_kinematics(&self.model, &mut self.data, &self.base, &self.q_buf);
     }
 
+    /// The poses of the limb model (base at identity) at `q`, if the last forward kinematics
+    /// was at `q` bit for bit (after a call, at its result when its last iterate was that).
+    pub(crate) fn poses_at(&self, q: &Vec7) -> Option<&Data> {
+        self.fk_q.is_some_and(|p| same_q(&p, q)).then_some(&self.data)
+    }
+
     fn tip_pose(&self) -> SpatialTransform {
         let f = self.model.frame(self.tip);
         self.data.world_from_body[f.body.0] * f.body_from_frame

@@ -38,8 +38,6 @@ pub struct Data {
     pub(crate) dpa: Vec<Force>,
     pub(crate) du: Vec<Real>,
     pub(crate) da: Vec<Motion>,
-    /// The form of each body's `parent_from_body` rotation (ABA).
-    pub(crate) aba_rotation: Vec<JointRotation>,
     /// Composite rigid-body inertias (CRBA), body frames.
     pub composite: Vec<Inertia>,
     /// Composite inertias about the body origins (CRBA's working form), body frames.
@@ -85,7 +83,6 @@ impl Data {
             dpa: vec![Force::zero(); nb],
             du: vec![0.0; nb],
             da: vec![Motion::zero(); nb],
-            aba_rotation: vec![JointRotation::General; nb],
             composite: vec![Inertia::zero(); nb],
             crb_inertia: vec![OriginInertia::default(); nb],
             crb_force: vec![Force::zero(); nv],

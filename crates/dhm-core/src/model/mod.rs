@@ -18,6 +18,8 @@ pub use data::Data;
 pub use state::State;
 pub use subtree::SubModel;
 
+use crate::algo::crba::{rotation_form, JointRotation};
+use crate::algo::joint_axis;
 use crate::error::{ModelError, StateError};
 use crate::math::{Real, Vec3};
 use crate::spatial::{Inertia, SpatialTransform};
@@ -119,6 +121,11 @@ pub struct Body {
     pub inertia: Inertia,
     /// Index of the joint's DOF in q and v, if revolute.
     pub dof: Option<usize>,
+    /// The form of `parent_from_body`'s rotation at every finite q (`crba::rotation_form` of the
+    /// placement: row and column K of `placement · Rot(±e_K, q)` are the placement's), set by
+    /// the build; a deserialised body takes the general form, right for any rotation.
+    #[serde(skip)]
+    pub(crate) rotation: JointRotation,
 }
 
 /// An operational frame fixed to a body (a grip point, a joint centre, …).
@@ -329,7 +336,7 @@ impl ModelBuilder {
                 return Err(ModelError::IndexOutOfRange { kind: "parent body", index: p.0, len: self.bodies.len() });
             }
         }
-        self.bodies.push(Body { name, parent, joint, inertia, dof: None });
+        self.bodies.push(Body { name, parent, joint, inertia, dof: None, rotation: JointRotation::General });
         Ok(BodyId(self.bodies.len() - 1))
     }
     /// Adds an operational frame fixed to `body`.
@@ -420,6 +427,7 @@ impl ModelBuilder {
                 b.dof = Some(dof_body.len());
                 dof_body.push(BodyId(i));
             }
+            b.rotation = rotation_form(joint_axis(&b.joint.kind), &b.joint.parent_from_joint.rotation);
         }
         let mut frame_names = HashMap::new();
         for (i, f) in frames.iter().enumerate() {
