@@ -34,8 +34,9 @@ impl Human {
     pub(super) fn derivative(&mut self, x: &DVec, xd: &mut DVec, inp: &StageInputs<'_>, stage: Stage) -> Result<Force, HumanError> {
         let nv = self.layout.nv;
         let (mut q, mut v) = (std::mem::take(&mut self.q_s), std::mem::take(&mut self.v_s));
-        q.copy_from(&x.rows(0, nv));
-        v.copy_from(&x.rows(nv, nv));
+        // Slice copies: one memory copy each (nalgebra's `copy_from` goes entry by entry).
+        q.as_mut_slice().copy_from_slice(&x.as_slice()[..nv]);
+        v.as_mut_slice().copy_from_slice(&x.as_slice()[nv..2 * nv]);
         let r = self.derivative_at(x, &q, &v, xd, inp, stage);
         self.q_s = q;
         self.v_s = v;
@@ -77,8 +78,8 @@ impl Human {
                 self.fext_full[fr.body.0] += self.data.world_from_body[fr.body.0].inv_act_force(&w_seat);
             }
         }
-        xd.rows_mut(0, nv).copy_from(v);
-        self.q_ref_full.copy_from(&self.state.q_ik);
+        xd.as_mut_slice()[..nv].copy_from_slice(v.as_slice());
+        self.q_ref_full.as_mut_slice().copy_from_slice(self.state.q_ik.as_slice());
         for (k, l) in self.limbs.iter_mut().enumerate() {
             let env = LimbEnv {
                 seat: &inp.seat,
@@ -118,7 +119,7 @@ impl Human {
         if self.ref_inertia_q.as_slice() != self.q_ref_full.as_slice() {
             algo::crba::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
                 .map_err(dim)?;
-            self.ref_inertia_q.copy_from(&self.q_ref_full);
+            self.ref_inertia_q.as_mut_slice().copy_from_slice(self.q_ref_full.as_slice());
         }
         for (k, &d) in self.posture_dofs.iter().enumerate() {
             let i = model.dof_body(d).0;
@@ -172,18 +173,18 @@ impl Human {
             // ABA on the stage's kinematics, computed above at the same (q, v) and seat motion.
             algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?
         };
-        self.tau_aba.copy_from(&self.tau_total);
-        xd.rows_mut(nv, nv).copy_from(ddq);
+        self.tau_aba.as_mut_slice().copy_from_slice(self.tau_total.as_slice());
+        xd.as_mut_slice()[nv..2 * nv].copy_from_slice(ddq.as_slice());
         if capture {
             let out = &mut self.out;
             out.t = self.state.t;
-            out.q.copy_from(q);
-            out.v.copy_from(v);
-            out.q_ref.copy_from(&self.q_ref_full);
-            out.deflection.copy_from(q);
+            out.q.as_mut_slice().copy_from_slice(q.as_slice());
+            out.v.as_mut_slice().copy_from_slice(v.as_slice());
+            out.q_ref.as_mut_slice().copy_from_slice(self.q_ref_full.as_slice());
+            out.deflection.as_mut_slice().copy_from_slice(q.as_slice());
             out.deflection -= &self.q_ref_full;
-            out.tau.copy_from(&self.tau);
-            out.ddq.copy_from(ddq);
+            out.tau.as_mut_slice().copy_from_slice(self.tau.as_slice());
+            out.ddq.as_mut_slice().copy_from_slice(ddq.as_slice());
         }
         Ok(-algo::base_wrench(model, &self.data))
     }

@@ -306,11 +306,11 @@ impl Human {
     /// Forward kinematics of the current state relative to the seat, for the read access.
     fn update_kinematics(&mut self) {
         let nv = self.layout.nv;
-        self.q_s.copy_from(&self.state.x.rows(0, nv));
-        self.v_s.copy_from(&self.state.x.rows(nv, nv));
+        self.q_s.as_mut_slice().copy_from_slice(&self.state.x.as_slice()[..nv]);
+        self.v_s.as_mut_slice().copy_from_slice(&self.state.x.as_slice()[nv..2 * nv]);
         // Sizes are the model's own: this cannot fail.
         let _ = algo::forward_kinematics_vel(&self.hm.model, &mut self.kin, &BaseMotion::fixed(Vec3::zeros()), &self.q_s, &self.v_s);
-        self.kin_q.copy_from(&self.q_s);
+        self.kin_q.as_mut_slice().copy_from_slice(self.q_s.as_slice());
     }
 
     /// Checks a step's inputs: every number finite, targets proper rotations, frames in the model.
@@ -358,7 +358,7 @@ impl Human {
     pub fn step(&mut self, dt: Real, inputs: &StepInputs<'_>) -> Result<&HumanOutputs, HumanError> {
         self.check_inputs(dt, inputs)?;
         let seat = inputs.seat.base_motion();
-        self.q_ik0.copy_from(&self.state.q_ik);
+        self.q_ik0.as_mut_slice().copy_from_slice(self.state.q_ik.as_slice());
         if self.state.steps.is_multiple_of(self.ik_every) {
             if let Err(e) = self.run_ik(&inputs.targets) {
                 self.state.q_ik.copy_from(&self.q_ik0);
@@ -389,7 +389,10 @@ impl Human {
                         x.fixed_rows_mut::<4>(o).unscale_mut(n);
                     }
                 }
-                match x.as_slice().iter().position(|v| !v.is_finite()) {
+                // Every entry tested (a fold, which vectorises), the first bad one looked for
+                // only when there is one.
+                let finite = x.as_slice().iter().fold(true, |ok, v| ok & v.is_finite());
+                match if finite { None } else { x.as_slice().iter().position(|v| !v.is_finite()) } {
                     Some(i) => {
                         // Leave the state as it was before the step, so that it can be inspected or saved.
                         x.copy_from(x0);
