@@ -76,7 +76,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         };
         // A massless body (the intermediate bodies of a multi-axis joint) starts from zero: the
         // products with its zero inertia left out (only the sign of an exact zero may differ).
-        let mut pa = if b.inertia.is_massless() {
+        let mut pa = if b.massless {
             data.ia[i] = Mat6::zeros();
             Force::zero()
         } else {

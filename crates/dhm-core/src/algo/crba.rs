@@ -232,9 +232,9 @@ pub(crate) fn coordinate_axis(a: &Vec3) -> Option<usize> {
 /// The form of a body's `parent_from_body` rotation `r`, for a joint about `axis`: about the
 /// coordinate axis K when the axis is `±e_K` and row and column K of `r` are those of the identity
 /// (a placement without rotation), so that its transforms skip the exact zeros; general otherwise
-/// (fixed joints). Row and column K of `placement · Rot(±e_K, q)` are the placement's at every
-/// finite q, so the model's build evaluates this once per body on the placement
-/// (`Body::rotation`); at a non-finite q the plane's entries are NaN and spread from there.
+/// (fixed joints). The model's build fixes each body's form once (`Body::rotation`), about K
+/// for an axis `±e_K` and a placement without rotation, where it holds at every finite q; at a
+/// non-finite q the plane's entries are NaN and spread from there.
 #[inline]
 pub(crate) fn rotation_form(axis: Option<&Vec3>, r: &Mat3) -> JointRotation {
     match axis.and_then(coordinate_axis) {
@@ -357,7 +357,7 @@ pub(crate) fn composite_inertias_since(model: &Model, data: &mut Data, world_fro
     for (i, b) in bodies.iter().enumerate() {
         let moved = match (b.dof, joint_axis(&b.joint.kind)) {
             (Some(d), Some(a)) if q[d] != q_prev[d] => {
-                data.parent_from_body[i] = joint_transform(&b.joint.parent_from_joint, Some(a), q[d]);
+                data.parent_from_body[i] = joint_transform(&b.joint.parent_from_joint, b.rotation == JointRotation::General, Some(a), q[d]);
                 data.crb_rotation[i] = b.rotation;
                 true
             }
@@ -406,7 +406,7 @@ pub(crate) fn composite_inertias_since(model: &Model, data: &mut Data, world_fro
 fn init_bodies(model: &Model, data: &mut Data, q: &DVec, planar: bool) {
     for (i, b) in model.bodies().iter().enumerate() {
         data.parent_from_body[i] = match (b.dof, joint_axis(&b.joint.kind)) {
-            (Some(d), Some(a)) => joint_transform(&b.joint.parent_from_joint, Some(a), q[d]),
+            (Some(d), Some(a)) => joint_transform(&b.joint.parent_from_joint, b.rotation == JointRotation::General, Some(a), q[d]),
             _ => b.joint.parent_from_joint,
         };
         data.crb_rotation[i] = if planar { b.rotation } else { JointRotation::General };
@@ -461,7 +461,7 @@ mod tests {
     /// `parent_from_body` of a revolute joint about the unit axis `a` at angle `q`, and the form
     /// of that rotation.
     fn revolute_transform(placement: &SpatialTransform, a: &Vec3, q: Real) -> (SpatialTransform, JointRotation) {
-        let x = joint_transform(placement, Some(a), q);
+        let x = joint_transform(placement, placement.rotation != Mat3::identity(), Some(a), q);
         (x, rotation_form(Some(a), &x.rotation))
     }
 
@@ -482,8 +482,6 @@ mod tests {
                     assert!(x.rotation == x_ref.rotation && x.translation == x_ref.translation, "axis {a:?}, q {q}: {x:?} vs {x_ref:?}");
                     let planar = coordinate_axis && placement.rotation == Mat3::identity();
                     assert_eq!(form != JointRotation::General, planar, "axis {a:?}");
-                    // The form at every q is the placement's (what a built body holds).
-                    assert_eq!(form, rotation_form(Some(&a), &placement.rotation), "axis {a:?}, q {q}");
                 }
             }
         }

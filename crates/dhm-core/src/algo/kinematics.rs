@@ -20,10 +20,11 @@ use crate::spatial::{Motion, SpatialTransform};
 /// Joint transform `parent_from_body` at angle `q`: `placement · Rot(axis, q)`, with Rodrigues'
 /// `1 + [a]× sin q + [a]×² (1 − cos q)` term by term instead of two 3×3 products (the same
 /// roundings as `rotation_about`'s products; only the sign of an exact zero may differ), and
-/// without the placement's rotation when it is the identity (as in every joint of the built-in
-/// human).
+/// without the placement's rotation unless `placement_rotates` (false for a placement without
+/// rotation, as in every joint of the built-in human: the product by the identity has the
+/// same values).
 #[inline]
-pub(crate) fn joint_transform(placement: &SpatialTransform, axis: Option<&Vec3>, q: f64) -> SpatialTransform {
+pub(crate) fn joint_transform(placement: &SpatialTransform, placement_rotates: bool, axis: Option<&Vec3>, q: f64) -> SpatialTransform {
     let Some(a) = axis else { return *placement };
     let (s, c) = q.sin_cos();
     let omc = 1.0 - c;
@@ -37,7 +38,7 @@ pub(crate) fn joint_transform(placement: &SpatialTransform, axis: Option<&Vec3>,
         zs + xy, 1.0 - (zz + xx) * omc, yz - xs,
         xz - ys, xs + yz, 1.0 - (yy + xx) * omc,
     );
-    let rotation = if placement.rotation == Mat3::identity() { rot } else { placement.rotation * rot };
+    let rotation = if placement_rotates { placement.rotation * rot } else { rot };
     SpatialTransform { rotation, translation: placement.translation }
 }
 
@@ -56,7 +57,7 @@ pub(crate) fn update_body_pose(data: &mut Data, base: &BaseMotion, i: usize, b: 
 pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> (SpatialTransform, JointRotation) {
     let axis = joint_axis(&b.joint.kind);
     let qi = b.dof.map_or(0.0, |d| q[d]);
-    let x = joint_transform(&b.joint.parent_from_joint, axis, qi);
+    let x = joint_transform(&b.joint.parent_from_joint, b.rotation == JointRotation::General, axis, qi);
     let form = b.rotation;
     data.parent_from_body[i] = x;
     let world_from_parent = match b.parent {

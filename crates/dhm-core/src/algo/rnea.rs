@@ -98,7 +98,7 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
         data.v[i] = vi;
         data.a[i] = ai;
         let inertia = &b.inertia;
-        data.f[i] = if inertia.is_massless() { Force::zero() } else { inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi)) };
+        data.f[i] = if b.massless { Force::zero() } else { inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi)) };
     }
     Ok(())
 }

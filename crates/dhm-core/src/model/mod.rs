@@ -21,7 +21,7 @@ pub use subtree::SubModel;
 use crate::algo::crba::{rotation_form, JointRotation};
 use crate::algo::joint_axis;
 use crate::error::{ModelError, StateError};
-use crate::math::{Real, Vec3};
+use crate::math::{Mat3, Real, Vec3};
 use crate::spatial::{Inertia, SpatialTransform};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -121,11 +121,16 @@ pub struct Body {
     pub inertia: Inertia,
     /// Index of the joint's DOF in q and v, if revolute.
     pub dof: Option<usize>,
-    /// The form of `parent_from_body`'s rotation at every finite q (`crba::rotation_form` of the
-    /// placement: row and column K of `placement · Rot(±e_K, q)` are the placement's), set by
-    /// the build; a deserialised body takes the general form, right for any rotation.
+    /// The form of `parent_from_body`'s rotation at every finite q, set by the build: about the
+    /// coordinate axis K for a joint about `±e_K` whose placement has no rotation (then
+    /// `parent_from_body`'s rotation is `Rot(±e_K, q)` itself), general otherwise. A deserialised
+    /// body takes the general form, right for any rotation.
     #[serde(skip)]
     pub(crate) rotation: JointRotation,
+    /// No mass and no rotational inertia (the intermediate bodies of a multi-axis joint), set by
+    /// the build; false for a deserialised body (its zero products are then formed).
+    #[serde(skip)]
+    pub(crate) massless: bool,
 }
 
 /// An operational frame fixed to a body (a grip point, a joint centre, …).
@@ -336,7 +341,7 @@ impl ModelBuilder {
                 return Err(ModelError::IndexOutOfRange { kind: "parent body", index: p.0, len: self.bodies.len() });
             }
         }
-        self.bodies.push(Body { name, parent, joint, inertia, dof: None, rotation: JointRotation::General });
+        self.bodies.push(Body { name, parent, joint, inertia, dof: None, rotation: JointRotation::General, massless: false });
         Ok(BodyId(self.bodies.len() - 1))
     }
     /// Adds an operational frame fixed to `body`.
@@ -427,7 +432,12 @@ impl ModelBuilder {
                 b.dof = Some(dof_body.len());
                 dof_body.push(BodyId(i));
             }
-            b.rotation = rotation_form(joint_axis(&b.joint.kind), &b.joint.parent_from_joint.rotation);
+            b.rotation = if b.joint.parent_from_joint.rotation == Mat3::identity() {
+                rotation_form(joint_axis(&b.joint.kind), &Mat3::identity())
+            } else {
+                JointRotation::General
+            };
+            b.massless = b.inertia.is_massless();
         }
         let mut frame_names = HashMap::new();
         for (i, f) in frames.iter().enumerate() {
