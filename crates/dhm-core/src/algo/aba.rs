@@ -30,7 +30,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     check_v(model, "tau", tau)?;
     check_fext(model, fext)?;
     for (i, b) in model.bodies().iter().enumerate() {
-        let x = super::kinematics::update_body_pose(data, base, i, b, q);
+        let x = super::kinematics::pose_body(data, base, i, b, q);
         let vp = b.parent.map_or(base.velocity, |p| data.v[p.0]);
         let mut vi = x.inv_act_motion(&vp);
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {

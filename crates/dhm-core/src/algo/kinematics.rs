@@ -43,34 +43,27 @@ pub(crate) fn joint_transform(placement: &SpatialTransform, placement_rotates: b
 }
 
 /// Pose of body `i` (parents first): writes and returns `parent_from_body[i]`, and writes
-/// `world_from_body[i]`. The forward pass shared by FK, RNEA and ABA.
+/// `world_from_body[i]`. The forward pass shared by FK, RNEA and ABA. For a rotation about a
+/// coordinate axis (`Body::rotation`), `world_from_parent · parent_from_body` takes column K of
+/// the parent's rotation as it is and the other two columns from two products each (the same
+/// roundings as the 3×3 product's: only its exact zeros left out).
 #[inline]
-pub(crate) fn update_body_pose(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> SpatialTransform {
-    pose_body(data, base, i, b, q).0
-}
-
-/// [`update_body_pose`], also returning the form of the joint's rotation ([`rotation_form`]):
-/// for a rotation about a coordinate axis, `world_from_parent · parent_from_body` takes column K
-/// of the parent's rotation as it is and the other two columns from two products each (the
-/// same roundings as the 3×3 product's: only its exact zeros left out).
-#[inline]
-pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> (SpatialTransform, JointRotation) {
+pub(crate) fn pose_body(data: &mut Data, base: &BaseMotion, i: usize, b: &Body, q: &DVec) -> SpatialTransform {
     let axis = joint_axis(&b.joint.kind);
     let qi = b.dof.map_or(0.0, |d| q[d]);
     let x = joint_transform(&b.joint.parent_from_joint, b.rotation == JointRotation::General, axis, qi);
-    let form = b.rotation;
     data.parent_from_body[i] = x;
     let world_from_parent = match b.parent {
         Some(p) => &data.world_from_body[p.0],
         None => &base.world_from_base,
     };
-    data.world_from_body[i] = match form {
+    data.world_from_body[i] = match b.rotation {
         JointRotation::AboutX => compose_about::<0>(world_from_parent, &x),
         JointRotation::AboutY => compose_about::<1>(world_from_parent, &x),
         JointRotation::AboutZ => compose_about::<2>(world_from_parent, &x),
         JointRotation::General => world_from_parent * &x,
     };
-    (x, form)
+    x
 }
 
 /// `a_from_b · b_from_c` for `b_from_c` rotating about coordinate axis K (row and column K of
@@ -96,7 +89,7 @@ fn compose_about<const K: usize>(a_from_b: &SpatialTransform, b_from_c: &Spatial
 pub fn forward_kinematics(model: &Model, data: &mut Data, base: &BaseMotion, q: &DVec) -> Result<(), DimError> {
     check_q(model, q)?;
     for (i, b) in model.bodies().iter().enumerate() {
-        update_body_pose(data, base, i, b, q);
+        pose_body(data, base, i, b, q);
     }
     Ok(())
 }
@@ -139,12 +132,7 @@ fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
             Some(p) => &data.v[p.0],
             None => &base.velocity,
         };
-        let mut vi = match b.rotation {
-            JointRotation::AboutX => x.inv_act_motion_about::<0>(vp),
-            JointRotation::AboutY => x.inv_act_motion_about::<1>(vp),
-            JointRotation::AboutZ => x.inv_act_motion_about::<2>(vp),
-            JointRotation::General => x.inv_act_motion(vp),
-        };
+        let mut vi = b.rotation.inv_act_motion(x, vp);
         if let (Some(d), Some(ax)) = (b.dof, axis) {
             vi.angular += ax * v[d];
         }

@@ -62,9 +62,10 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
     let (v, a) = (v.as_slice(), a.map(|a| a.as_slice()));
     for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
-        let (x, form) = match q {
+        let form = b.rotation;
+        let x = match q {
             Some(q) => pose_body(data, base, i, b, q),
-            None => (data.parent_from_body[i], b.rotation),
+            None => data.parent_from_body[i],
         };
         let (vp, ap) = match b.parent {
             Some(p) => (data.v[p.0], data.a[p.0]),
