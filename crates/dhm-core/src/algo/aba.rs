@@ -164,22 +164,35 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     for f in data.dpa.iter_mut() {
         *f = Force::zero();
     }
+    // What a body passes to its parent when that is the next body of the pass (a chain) stays in
+    // a register: through memory, the parent would load it at once after the child's stores and
+    // wait for them (`super::rnea::rnea_backward`). The same sums in the same order.
+    let mut carry = None;
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
-        let mut dpa = data.dpa[i].to_vec6();
+        if let Some(f) = carry.take() {
+            data.dpa[i] += f;
+        }
+        let dpa_i = data.dpa[i];
+        let mut dpa = dpa_i.to_vec6();
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            let du = dtau[d] - ax.dot(&data.dpa[i].angular);
+            let du = dtau[d] - ax.dot(&dpa_i.angular);
             data.du[i] = du;
             dpa += data.u_vec[i] * (du / data.d[i]);
         }
         if let Some(p) = b.parent {
             let moved = b.rotation.act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
-            data.dpa[p.0] += moved;
+            if p.0 + 1 == i {
+                carry = Some(moved);
+            } else {
+                data.dpa[p.0] += moved;
+            }
         }
     }
+    let mut last = Motion::zero();
     for (i, b) in bodies.iter().enumerate() {
         let mut da = match b.parent {
-            Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
+            Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], if p.0 + 1 == i { &last } else { &data.da[p.0] }),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
@@ -189,6 +202,7 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             da.angular += ax * dqdd;
         }
         data.da[i] = da;
+        last = da;
         data.a[i] += da;
         data.pa[i] += data.dpa[i];
     }
@@ -199,11 +213,21 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
 /// (only the sign of an exact zero may differ).
 #[inline]
 fn velocity_product(vi: &Motion, a: &Vec3, qd: Real) -> Motion {
-    let Some(k) = coordinate_axis(a) else {
-        return vi.cross_motion(&Motion::new(a * qd, Vec3::zeros()));
-    };
-    let (i, j) = ((k + 1) % 3, (k + 2) % 3);
-    let w = a[k] * qd;
+    // A constant K for each axis: with a K known at compile time the result stays in registers
+    // (written at a run-time index, it goes through memory, and reading it back as a whole
+    // waits on the partial stores).
+    match coordinate_axis(a) {
+        Some(0) => velocity_product_about::<0>(vi, a[0] * qd),
+        Some(1) => velocity_product_about::<1>(vi, a[1] * qd),
+        Some(2) => velocity_product_about::<2>(vi, a[2] * qd),
+        _ => vi.cross_motion(&Motion::new(a * qd, Vec3::zeros())),
+    }
+}
+
+/// [`velocity_product`] for `a = ±e_K`, `w = a_K q̇`.
+#[inline(always)]
+fn velocity_product_about<const K: usize>(vi: &Motion, w: Real) -> Motion {
+    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
     let mut c = Motion::zero();
     c.angular[i] = vi.angular[j] * w;
     c.angular[j] = -(vi.angular[i] * w);

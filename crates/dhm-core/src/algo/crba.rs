@@ -196,7 +196,7 @@ pub(crate) enum JointRotation {
 
 impl JointRotation {
     /// `x⁻¹ m` (a parent's motion into the body frame) on the products this form needs.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn inv_act_motion(self, x: &SpatialTransform, m: &Motion) -> Motion {
         match self {
             JointRotation::AboutX => x.inv_act_motion_about::<0>(m),
@@ -207,7 +207,7 @@ impl JointRotation {
     }
 
     /// `x f` (a body's force into the parent frame) on the products this form needs.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn act_force(self, x: &SpatialTransform, f: &Force) -> Force {
         match self {
             JointRotation::AboutX => x.act_force_about::<0>(f),

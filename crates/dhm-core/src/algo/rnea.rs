@@ -113,15 +113,26 @@ pub(crate) fn rnea_backward<'a>(model: &Model, data: &'a mut Data, fext: Option<
         }
     }
     let bodies = model.bodies();
+    // The force a body passes to its parent, when that is the next body of the pass (a chain),
+    // stays in a register: through memory, the parent's load would follow the child's stores at
+    // once and wait for them to retire. The same sums in the same order.
+    let mut carry = None;
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
+        if let Some(f) = carry.take() {
+            data.f[i] += f;
+        }
         let fi = data.f[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             data.tau[d] = ax.dot(&fi.angular);
         }
         if let Some(p) = b.parent {
             let fp = data.parent_from_body[i].act_force(&fi);
-            data.f[p.0] += fp;
+            if p.0 + 1 == i {
+                carry = Some(fp);
+            } else {
+                data.f[p.0] += fp;
+            }
         }
     }
     &data.tau
