@@ -96,14 +96,16 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             (Some(d), Some(ax)) => {
                 let (u_vec, dd, uu) = joint_projections(ia, &data.pa[i], ax, tau[d]);
                 data.u_vec[i] = u_vec;
+                let d_inv = 1.0 / dd;
                 data.d[i] = dd;
+                data.d_inv[i] = d_inv;
                 data.u[i] = uu;
                 if b.parent.is_none() {
                     continue;
                 }
                 // Ia = IA − U Uᵀ/D, pa = pA + Ia c + U u/D = pA + IA c + U (u − Uᵀc)/D.
-                let ia_a = ArticulatedBlocks::rank_one_update(ia, &u_vec, &(u_vec / dd));
-                let pa = data.pa[i].to_vec6() + ia * ci + u_vec * ((uu - u_vec.dot(&ci)) / dd);
+                let ia_a = ArticulatedBlocks::rank_one_update(ia, &u_vec, &(u_vec * d_inv));
+                let pa = data.pa[i].to_vec6() + ia * ci + u_vec * ((uu - u_vec.dot(&ci)) * d_inv);
                 (ia_a, pa)
             }
             _ => {
@@ -144,7 +146,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         };
         let mut ai = b.rotation.inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) / data.d[i];
+            let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) * data.d_inv[i];
             data.ddq.as_mut_slice()[d] = qdd;
             ai.angular += ax * qdd;
         }
@@ -178,7 +180,7 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let du = dtau[d] - ax.dot(&dpa_i.angular);
             data.du[i] = du;
-            dpa += data.u_vec[i] * (du / data.d[i]);
+            dpa += data.u_vec[i] * (du * data.d_inv[i]);
         }
         if let Some(p) = b.parent {
             let moved = b.rotation.act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
@@ -196,7 +198,7 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) / data.d[i];
+            let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) * data.d_inv[i];
             data.ddq.as_mut_slice()[d] += dqdd;
             data.u[i] += data.du[i];
             da.angular += ax * dqdd;

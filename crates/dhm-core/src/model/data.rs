@@ -31,6 +31,9 @@ pub struct Data {
     pub u_vec: Vec<Vec6>,
     /// `D = sᵀ U` per body (ABA).
     pub d: Vec<Real>,
+    /// `1/D` per body (ABA): its passes multiply by it (a division per use costs several
+    /// multiplications and, in the accelerations' pass, waits in the chain from root to leaf).
+    pub d_inv: Vec<Real>,
     /// `u = τ − sᵀ pA` per body (ABA).
     pub u: Vec<Real>,
     /// Changes of `pA`, `u` and the body accelerations for a change of the torques after an
@@ -79,6 +82,7 @@ impl Data {
             pa: vec![Force::zero(); nb],
             u_vec: vec![Vec6::zeros(); nb],
             d: vec![0.0; nb],
+            d_inv: vec![0.0; nb],
             u: vec![0.0; nb],
             dpa: vec![Force::zero(); nb],
             du: vec![0.0; nb],
