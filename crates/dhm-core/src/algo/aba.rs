@@ -15,7 +15,7 @@
 //! general forms without their exact zeros).
 
 use super::crba::{coordinate_axis, JointRotation};
-use super::{check_fext, check_q, check_v, joint_axis};
+use super::{check_fext, check_q, check_v, joint_axis, parent_entry};
 use crate::error::DimError;
 use crate::math::{DVec, Mat6, Real, Vec3, Vec6};
 use crate::model::{BaseMotion, Data, Model};
@@ -139,11 +139,9 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             }
         }
     }
+    let mut last = Motion::zero();
     for (i, b) in bodies.iter().enumerate() {
-        let ap = match b.parent {
-            Some(p) => data.a[p.0],
-            None => base.acceleration,
-        };
+        let ap = parent_entry(&data.a, b.parent, i, &last, &base.acceleration);
         let mut ai = b.rotation.inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) * data.d_inv[i];
@@ -151,6 +149,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             ai.angular += ax * qdd;
         }
         data.a[i] = ai;
+        last = ai;
     }
 }
 
@@ -172,10 +171,11 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     let mut carry = None;
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
-        if let Some(f) = carry.take() {
-            data.dpa[i] += f;
-        }
-        let dpa_i = data.dpa[i];
+        let dpa_i = match carry.take() {
+            Some(f) => data.dpa[i] + f,
+            None => data.dpa[i],
+        };
+        data.dpa[i] = dpa_i;
         let mut dpa = dpa_i.to_vec6();
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let du = dtau[d] - ax.dot(&dpa_i.angular);
@@ -194,7 +194,7 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     let mut last = Motion::zero();
     for (i, b) in bodies.iter().enumerate() {
         let mut da = match b.parent {
-            Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], if p.0 + 1 == i { &last } else { &data.da[p.0] }),
+            Some(_) => b.rotation.inv_act_motion(&data.parent_from_body[i], &parent_entry(&data.da, b.parent, i, &last, &last)),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {

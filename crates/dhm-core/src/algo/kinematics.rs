@@ -11,7 +11,7 @@
 //! the sign of an exact zero may differ).
 
 use super::crba::JointRotation;
-use super::{axis_motion, check_q, check_v, joint_axis};
+use super::{axis_motion, check_q, check_v, joint_axis, parent_entry};
 use crate::error::DimError;
 use crate::math::{DVec, Mat3, Real, Vec3};
 use crate::model::{BaseMotion, Body, Data, FrameId, Model};
@@ -125,18 +125,17 @@ pub(crate) fn forward_kinematics_acc_on_poses(model: &Model, data: &mut Data, ba
 /// `data.v` from the poses `data.parent_from_body`.
 fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
     let v = v.as_slice();
+    let mut last = Motion::zero();
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
-        let vp = match b.parent {
-            Some(p) => &data.v[p.0],
-            None => &base.velocity,
-        };
-        let mut vi = b.rotation.inv_act_motion(x, vp);
+        let vp = parent_entry(&data.v, b.parent, i, &last, &base.velocity);
+        let mut vi = b.rotation.inv_act_motion(x, &vp);
         if let (Some(d), Some(ax)) = (b.dof, axis) {
             vi.angular += ax * v[d];
         }
         data.v[i] = vi;
+        last = vi;
     }
 }
 
@@ -144,13 +143,12 @@ fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
 fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, a: &DVec) {
     // Slices: a DVec's index costs several times a slice's.
     let (v, a) = (v.as_slice(), a.as_slice());
+    let (mut last_v, mut last_a) = (Motion::zero(), Motion::zero());
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
-        let (vp, ap) = match b.parent {
-            Some(p) => (&data.v[p.0], &data.a[p.0]),
-            None => (&base.velocity, &base.acceleration),
-        };
+        let vp = &parent_entry(&data.v, b.parent, i, &last_v, &base.velocity);
+        let ap = &parent_entry(&data.a, b.parent, i, &last_a, &base.acceleration);
         let form = b.rotation;
         let (mut vi, mut ai) = match form {
             JointRotation::AboutX => (x.inv_act_motion_about::<0>(vp), x.inv_act_motion_about::<0>(ap)),
@@ -171,6 +169,7 @@ fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v
         }
         data.v[i] = vi;
         data.a[i] = ai;
+        (last_v, last_a) = (vi, ai);
     }
 }
 

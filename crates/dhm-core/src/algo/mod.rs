@@ -39,6 +39,19 @@ pub(crate) fn joint_axis(kind: &JointKind) -> Option<&Vec3> {
     }
 }
 
+/// Body i's parent's entry of `values` (the base's, `base`, for a root), in a pass over the
+/// bodies in order that has just computed body i−1's as `last`: when the parent is body i−1 (a
+/// chain), `last`, still in registers. Loaded from `values`, it would follow its store at once,
+/// and a load that spans what several stores wrote waits for them to retire.
+#[inline(always)]
+pub(crate) fn parent_entry<T: Copy>(values: &[T], parent: Option<crate::model::BodyId>, i: usize, last: &T, base: &T) -> T {
+    match parent {
+        Some(p) if p.0 + 1 == i => *last,
+        Some(p) => values[p.0],
+        None => *base,
+    }
+}
+
 /// `s · qd` as a motion.
 #[inline]
 pub(crate) fn axis_motion(axis: &Vec3, qd: f64) -> Motion {

@@ -12,11 +12,11 @@
 
 use super::crba::JointRotation;
 use super::kinematics::{add_joint_motion_about, pose_body};
-use super::{check_fext, check_q, check_v, joint_axis};
+use super::{check_fext, check_q, check_v, joint_axis, parent_entry};
 use crate::error::DimError;
 use crate::math::DVec;
 use crate::model::{BaseMotion, Data, Model};
-use crate::spatial::Force;
+use crate::spatial::{Force, Motion};
 
 /// Joint torques that produce accelerations `a` at `(q, v)`, given the base motion and external
 /// wrenches (`fext[i]` on body i, body frame, about its origin; `None` for none).
@@ -60,6 +60,7 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
     }
     // Slices: a DVec's index costs several times a slice's.
     let (v, a) = (v.as_slice(), a.map(|a| a.as_slice()));
+    let (mut last_v, mut last_a) = (Motion::zero(), Motion::zero());
     for (i, b) in model.bodies().iter().enumerate() {
         let ax = joint_axis(&b.joint.kind);
         let form = b.rotation;
@@ -67,10 +68,8 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
             Some(q) => pose_body(data, base, i, b, q),
             None => data.parent_from_body[i],
         };
-        let (vp, ap) = match b.parent {
-            Some(p) => (data.v[p.0], data.a[p.0]),
-            None => (base.velocity, base.acceleration),
-        };
+        let vp = parent_entry(&data.v, b.parent, i, &last_v, &base.velocity);
+        let ap = parent_entry(&data.a, b.parent, i, &last_a, &base.acceleration);
         let (mut vi, mut ai) = match form {
             JointRotation::AboutX => (x.inv_act_motion_about::<0>(&vp), x.inv_act_motion_about::<0>(&ap)),
             JointRotation::AboutY => (x.inv_act_motion_about::<1>(&vp), x.inv_act_motion_about::<1>(&ap)),
@@ -98,6 +97,7 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
         }
         data.v[i] = vi;
         data.a[i] = ai;
+        (last_v, last_a) = (vi, ai);
         let inertia = &b.inertia;
         data.f[i] = if b.massless { Force::zero() } else { inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi)) };
     }
@@ -119,10 +119,12 @@ pub(crate) fn rnea_backward<'a>(model: &Model, data: &'a mut Data, fext: Option<
     let mut carry = None;
     for i in (0..bodies.len()).rev() {
         let b = &bodies[i];
-        if let Some(f) = carry.take() {
-            data.f[i] += f;
-        }
-        let fi = data.f[i];
+        // Summed in registers and stored whole (a load right after a partial store waits too).
+        let fi = match carry.take() {
+            Some(f) => data.f[i] + f,
+            None => data.f[i],
+        };
+        data.f[i] = fi;
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             data.tau[d] = ax.dot(&fi.angular);
         }
