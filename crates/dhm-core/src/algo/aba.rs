@@ -193,8 +193,9 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     }
     let mut last = Motion::zero();
     for (i, b) in bodies.iter().enumerate() {
+        // The base's motion does not change with the torques: a root's change starts from zero.
         let mut da = match b.parent {
-            Some(_) => b.rotation.inv_act_motion(&data.parent_from_body[i], &parent_entry(&data.da, b.parent, i, &last, &last)),
+            Some(_) => b.rotation.inv_act_motion(&data.parent_from_body[i], &parent_entry(&data.da, b.parent, i, &last, &Motion::zero())),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
