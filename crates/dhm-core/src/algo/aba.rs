@@ -29,14 +29,16 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     check_v(model, "v", v)?;
     check_v(model, "tau", tau)?;
     check_fext(model, fext)?;
+    let mut last = Motion::zero();
     for (i, b) in model.bodies().iter().enumerate() {
         let x = super::kinematics::pose_body(data, base, i, b, q);
-        let vp = b.parent.map_or(base.velocity, |p| data.v[p.0]);
+        let vp = parent_entry(&data.v, b.parent, i, &last, &base.velocity);
         let mut vi = x.inv_act_motion(&vp);
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             vi.angular += ax * v[d];
         }
         data.v[i] = vi;
+        last = vi;
     }
     aba_passes(model, data, base, v, tau, fext);
     Ok(&data.ddq)
