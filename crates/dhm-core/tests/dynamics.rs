@@ -56,6 +56,39 @@ fn aba_inverts_rnea_with_moving_base_and_external_wrenches() {
 }
 
 #[test]
+fn level_order_is_every_body_once_parents_first_by_depth() {
+    for model in models() {
+        let order = model.level_order();
+        let n = model.num_bodies();
+        let mut seen = vec![false; n];
+        let depth = |mut i: usize| {
+            let mut d = 0;
+            while let Some(p) = model.bodies()[i].parent {
+                (i, d) = (p.0, d + 1);
+            }
+            d
+        };
+        for (k, &i) in order.iter().enumerate() {
+            assert!(!seen[i], "{}: body {i} twice", model.name);
+            seen[i] = true;
+            if let Some(p) = model.bodies()[i].parent {
+                assert!(seen[p.0], "{}: body {i} before its parent {}", model.name, p.0);
+            }
+            if k > 0 {
+                let j = order[k - 1];
+                assert!((depth(j), j) < (depth(i), i), "{}: {j} then {i}: not by depth, then index", model.name);
+            }
+        }
+        assert_eq!(order.len(), n, "{}", model.name);
+    }
+    // The human's limbs side by side: the five bodies at depth 4 (neck, both shoulders, both knees)
+    // follow each other.
+    let h = human();
+    let at_4: Vec<&str> = h.level_order().iter().map(|&i| h.bodies()[i].name.as_str()).skip(10).take(5).collect();
+    assert_eq!(at_4, ["neck_1", "r_shoulder_1", "l_shoulder_1", "r_knee", "l_knee"]);
+}
+
+#[test]
 fn composite_inertias_give_rnea_with_every_joint_at_rest() {
     // With q̇ = q̈ = 0 the tree moves rigidly with the base: τ_d = s_dᵀ (I^c a + v ×* I^c v) with
     // the base's motion in body d's frame. Against RNEA, which shares only the transforms; and the

@@ -32,7 +32,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
     let mut last = Motion::zero();
     for (i, b) in model.bodies().iter().enumerate() {
         let x = super::kinematics::pose_body(data, base, i, b, q);
-        let vp = parent_entry(&data.v, b.parent, i, &last, &base.velocity);
+        let vp = parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last, &base.velocity);
         let mut vi = x.inv_act_motion(&vp);
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             vi.angular += ax * v[d];
@@ -65,6 +65,13 @@ pub(crate) fn aba_after_kinematics<'a>(
 }
 
 /// The three passes of ABA from the poses `data.parent_from_body` and twists `data.v`.
+///
+/// Passes 2 and 3 take the bodies in the tree's level order ([`Model::level_order`]): a body
+/// waits on its children's results (pass 2) or its parent's (pass 3), and in the depth-first
+/// order of the bodies a chain's bodies follow each other, so each waits on the one before it; in
+/// level order the bodies of the limbs' chains alternate and their operations overlap. The
+/// same operations on the same numbers: the same results bit for bit (a parent sums its
+/// children's contributions in decreasing index order either way).
 fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: &DVec, fext: Option<&[Force]>) {
     let bodies = model.bodies();
     // Slices: a DVec's index costs several times a slice's.
@@ -90,7 +97,8 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         }
         data.pa[i] = pa;
     }
-    for i in (0..bodies.len()).rev() {
+    let order = model.level_order();
+    for &i in order.iter().rev() {
         let b = &bodies[i];
         let ia = &data.ia[i];
         let ci = data.c[i].to_vec6();
@@ -141,9 +149,10 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             }
         }
     }
-    let mut last = Motion::zero();
-    for (i, b) in bodies.iter().enumerate() {
-        let ap = parent_entry(&data.a, b.parent, i, &last, &base.acceleration);
+    let (mut prev, mut last) = (usize::MAX, Motion::zero());
+    for &i in order {
+        let b = &bodies[i];
+        let ap = parent_entry(&data.a, b.parent, prev, &last, &base.acceleration);
         let mut ai = b.rotation.inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) * data.d_inv[i];
@@ -151,7 +160,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
             ai.angular += ax * qdd;
         }
         data.a[i] = ai;
-        last = ai;
+        (prev, last) = (i, ai);
     }
 }
 
@@ -167,17 +176,11 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     for f in data.dpa.iter_mut() {
         *f = Force::zero();
     }
-    // What a body passes to its parent when that is the next body of the pass (a chain) stays in
-    // a register: through memory, the parent would load it at once after the child's stores and
-    // wait for them (`super::rnea::rnea_backward`). The same sums in the same order.
-    let mut carry = None;
-    for i in (0..bodies.len()).rev() {
+    // Both passes in the tree's level order, as ABA's passes 2 and 3 (`aba_passes`).
+    let order = model.level_order();
+    for &i in order.iter().rev() {
         let b = &bodies[i];
-        let dpa_i = match carry.take() {
-            Some(f) => data.dpa[i] + f,
-            None => data.dpa[i],
-        };
-        data.dpa[i] = dpa_i;
+        let dpa_i = data.dpa[i];
         let mut dpa = dpa_i.to_vec6();
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let du = dtau[d] - ax.dot(&dpa_i.angular);
@@ -185,19 +188,14 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             dpa += data.u_vec[i] * (du * data.d_inv[i]);
         }
         if let Some(p) = b.parent {
-            let moved = b.rotation.act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
-            if p.0 + 1 == i {
-                carry = Some(moved);
-            } else {
-                data.dpa[p.0] += moved;
-            }
+            data.dpa[p.0] += b.rotation.act_force(&data.parent_from_body[i], &Force::from_vec6(&dpa));
         }
     }
-    let mut last = Motion::zero();
-    for (i, b) in bodies.iter().enumerate() {
+    for &i in order {
+        let b = &bodies[i];
         // The base's motion does not change with the torques: a root's change starts from zero.
         let mut da = match b.parent {
-            Some(_) => b.rotation.inv_act_motion(&data.parent_from_body[i], &parent_entry(&data.da, b.parent, i, &last, &Motion::zero())),
+            Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
             None => Motion::zero(),
         };
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
@@ -207,7 +205,6 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             da.angular += ax * dqdd;
         }
         data.da[i] = da;
-        last = da;
         data.a[i] += da;
         data.pa[i] += data.dpa[i];
     }

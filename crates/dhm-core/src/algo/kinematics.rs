@@ -129,7 +129,7 @@ fn twists(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec) {
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
-        let vp = parent_entry(&data.v, b.parent, i, &last, &base.velocity);
+        let vp = parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last, &base.velocity);
         let mut vi = b.rotation.inv_act_motion(x, &vp);
         if let (Some(d), Some(ax)) = (b.dof, axis) {
             vi.angular += ax * v[d];
@@ -147,8 +147,8 @@ fn twists_and_accelerations(model: &Model, data: &mut Data, base: &BaseMotion, v
     for (i, b) in model.bodies().iter().enumerate() {
         let axis = joint_axis(&b.joint.kind);
         let x = &data.parent_from_body[i];
-        let vp = &parent_entry(&data.v, b.parent, i, &last_v, &base.velocity);
-        let ap = &parent_entry(&data.a, b.parent, i, &last_a, &base.acceleration);
+        let vp = &parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last_v, &base.velocity);
+        let ap = &parent_entry(&data.a, b.parent, i.wrapping_sub(1), &last_a, &base.acceleration);
         let form = b.rotation;
         let (mut vi, mut ai) = match form {
             JointRotation::AboutX => (x.inv_act_motion_about::<0>(vp), x.inv_act_motion_about::<0>(ap)),

@@ -40,13 +40,14 @@ pub(crate) fn joint_axis(kind: &JointKind) -> Option<&Vec3> {
 }
 
 /// Body i's parent's entry of `values` (the base's, `base`, for a root), in a pass over the
-/// bodies in order that has just computed body i−1's as `last`: when the parent is body i−1 (a
-/// chain), `last`, still in registers. Loaded from `values`, it would follow its store at once,
-/// and a load that spans what several stores wrote waits for them to retire.
+/// bodies (parents first) that has just computed body `prev`'s as `last` (in index order
+/// `i.wrapping_sub(1)`, which is no body for the first): when the parent is `prev` (a chain),
+/// `last`, still in registers. Loaded from `values`, it would follow its store at once, and a
+/// load that spans what several stores wrote waits for them to retire.
 #[inline(always)]
-pub(crate) fn parent_entry<T: Copy>(values: &[T], parent: Option<crate::model::BodyId>, i: usize, last: &T, base: &T) -> T {
+pub(crate) fn parent_entry<T: Copy>(values: &[T], parent: Option<crate::model::BodyId>, prev: usize, last: &T, base: &T) -> T {
     match parent {
-        Some(p) if p.0 + 1 == i => *last,
+        Some(p) if p.0 == prev => *last,
         Some(p) => values[p.0],
         None => *base,
     }

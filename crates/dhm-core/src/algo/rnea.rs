@@ -68,8 +68,8 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
             Some(q) => pose_body(data, base, i, b, q),
             None => data.parent_from_body[i],
         };
-        let vp = parent_entry(&data.v, b.parent, i, &last_v, &base.velocity);
-        let ap = parent_entry(&data.a, b.parent, i, &last_a, &base.acceleration);
+        let vp = parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last_v, &base.velocity);
+        let ap = parent_entry(&data.a, b.parent, i.wrapping_sub(1), &last_a, &base.acceleration);
         let (mut vi, mut ai) = match form {
             JointRotation::AboutX => (x.inv_act_motion_about::<0>(&vp), x.inv_act_motion_about::<0>(&ap)),
             JointRotation::AboutY => (x.inv_act_motion_about::<1>(&vp), x.inv_act_motion_about::<1>(&ap)),

@@ -160,6 +160,8 @@ pub struct Model {
     subtree_dofs: Vec<(usize, usize)>,
     /// For each DOF, the nearest ancestor DOF (`usize::MAX` for none): the sparsity of M.
     dof_parent: Vec<usize>,
+    /// The bodies by depth in the tree, then by index (parents first).
+    level_order: Vec<usize>,
     body_names: HashMap<String, usize>,
     joint_names: HashMap<String, usize>,
     frame_names: HashMap<String, usize>,
@@ -181,6 +183,13 @@ impl Model {
     /// All bodies, parents first.
     pub fn bodies(&self) -> &[Body] {
         &self.bodies
+    }
+    /// The bodies' indices by depth in the tree, then by index: parents first, as in
+    /// [`Self::bodies`], but the bodies of one depth (of the limbs' chains, side by side) next to
+    /// each other, so that a recursive pass in this order works on several chains at once
+    /// instead of waiting on each body's parent (ABA's passes 2 and 3).
+    pub fn level_order(&self) -> &[usize] {
+        &self.level_order
     }
     /// One body.
     pub fn body(&self, id: BodyId) -> &Body {
@@ -480,6 +489,24 @@ impl ModelBuilder {
                 usize::MAX
             })
             .collect();
-        Ok(Model { name: self.name, bodies, frames, dof_body, children: children_ids, subtree_dofs, dof_parent, body_names, joint_names, frame_names })
+        let mut depth = vec![0usize; bodies.len()];
+        for (i, b) in bodies.iter().enumerate() {
+            depth[i] = b.parent.map_or(0, |p| depth[p.0] + 1);
+        }
+        let mut level_order: Vec<usize> = (0..bodies.len()).collect();
+        level_order.sort_by_key(|&i| (depth[i], i));
+        Ok(Model {
+            name: self.name,
+            bodies,
+            frames,
+            dof_body,
+            children: children_ids,
+            subtree_dofs,
+            dof_parent,
+            level_order,
+            body_names,
+            joint_names,
+            frame_names,
+        })
     }
 }
