@@ -33,6 +33,34 @@ pub fn skew(v: &Vec3) -> Mat3 {
     Mat3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
+/// `(L Lᵀ)⁻¹` from a lower-triangular Cholesky factor `l` (its strict upper triangle is not
+/// read): `L⁻¹` by forward substitution with one reciprocal per row, then `L⁻ᵀ L⁻¹`, symmetric bit
+/// for bit. Seven divisions where solving `L Lᵀ X = I` column by column (nalgebra's
+/// `Cholesky::inverse`) takes 98, each on a chain of dependent operations.
+pub fn cholesky_inverse(l: &Mat7) -> Mat7 {
+    // m = L⁻¹, lower triangular: row i from rows 0..i.
+    let mut m = [[0.0; 7]; 7];
+    for i in 0..7 {
+        let r = 1.0 / l[(i, i)];
+        for j in 0..i {
+            let mut s = l[(i, j)] * m[j][j];
+            for k in j + 1..i {
+                s += l[(i, k)] * m[k][j];
+            }
+            m[i][j] = -s * r;
+        }
+        m[i][i] = r;
+    }
+    // (L⁻ᵀ L⁻¹)[i, j] = Σ_{k ≥ max(i, j)} m[k][i] m[k][j].
+    Mat7::from_fn(|i, j| {
+        let mut s = m[i.max(j)][i] * m[i.max(j)][j];
+        for row in &m[i.max(j) + 1..] {
+            s += row[i] * row[j];
+        }
+        s
+    })
+}
+
 /// The range a checked parameter must lie in (see [`first_out_of_range`]).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Bound {
@@ -64,5 +92,35 @@ mod tests {
         assert_eq!(first_out_of_range(&[("d", -1e-300)], Bound::NonNegative).map(|b| b.0), Some("d"));
         assert_eq!(first_out_of_range(&[("e", Real::INFINITY)], Bound::Positive).map(|b| b.0), Some("e"));
         assert_eq!(first_out_of_range(&[("a", 1.0), ("b", 0.0)], Bound::NonNegative), None);
+    }
+
+    #[test]
+    fn cholesky_inverse_inverts_and_is_symmetric() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        for scale in [1e-3, 1.0, 1e3] {
+            // A = BᵀB + εI, positive definite, with a condition number of up to ~1e6.
+            let b = Mat7::from_fn(|_, _| rng.random_range(-1.0..1.0) * scale);
+            let a = b.transpose() * b + Mat7::identity() * (1e-6 * scale * scale);
+            let c = a.cholesky().expect("positive definite");
+            // The strict upper triangle is not read: garbage there must not matter.
+            let mut l = c.l();
+            for j in 1..7 {
+                for i in 0..j {
+                    l[(i, j)] = Real::NAN;
+                }
+            }
+            let inv = cholesky_inverse(&l);
+            assert_eq!(inv, inv.transpose(), "symmetric bit for bit");
+            let reference = c.inverse();
+            let rel = (inv - reference).norm() / reference.norm();
+            assert!(rel < 1e-9, "scale {scale}: |X − nalgebra's inverse| / |X| = {rel:e}");
+            let residual = (a * inv - Mat7::identity()).amax();
+            assert!(residual < 1e-7, "scale {scale}: |A X − I| = {residual:e}");
+        }
+        // An upper triangle that is the transposed factor (a wrong-triangle read) would fail.
+        let l = Mat7::from_fn(|i, j| if i >= j { 1.0 + (i + 2 * j) as Real } else { 0.0 });
+        let a = l * l.transpose();
+        assert!((a * cholesky_inverse(&l) - Mat7::identity()).amax() < 1e-9);
     }
 }

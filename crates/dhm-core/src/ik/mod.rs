@@ -487,7 +487,7 @@ impl LimbIk {
             let all_free = free.iter().all(|&f| f);
             let mask = |x: Mat7| if all_free { x } else { Mat7::from_fn(|i, j| if free[i] && free[j] { x[(i, j)] } else { 0.0 }) };
             let p = match (mask(a) + Mat7::identity() * (mu * mu)).cholesky() {
-                Some(c) => mask(c.inverse()) * (mu * mu),
+                Some(c) => mask(crate::math::cholesky_inverse(c.l_dirty())) * (mu * mu),
                 None => Mat7::zeros(),
             };
             // ... and only as far as the bounds and the collision rows let it (module doc): a
@@ -510,7 +510,7 @@ impl LimbIk {
             // A posture move below the stall tolerance is none: no posture row.
             has_posture = reach * pg.amax() > s.stall_tolerance;
             if has_posture {
-                let pp = p.transpose() * p * (w3 * w3);
+                let pp = p.tr_mul(&p) * (w3 * w3);
                 h += pp;
                 f -= pp * (g * reach);
             }

@@ -11,10 +11,10 @@
 //! allocation-free on fixed-size matrices). Both need `lo ≤ 0 ≤ hi` and `bₖ ≥ 0` only for the
 //! active-set method's feasible start, which the IK guarantees.
 
-use crate::math::Real;
+use crate::math::{cholesky_inverse, Real};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
-use nalgebra::{Cholesky, Const, SMatrix, SVector};
+use nalgebra::{SMatrix, SVector};
 use thiserror::Error;
 
 /// Number of variables (joints of a limb).
@@ -221,15 +221,11 @@ impl ActiveSetQp {
     /// [`MAX_ROWS`]²); then μ of the bound on variable j is `−(H p + g + Aᵀμ_rows)_j / a_j`
     /// (a_j = ±1).
     ///
-    /// `factor`: the Cholesky factor of the last call and the variables it fixed, reused if the
-    /// same ones are fixed now.
-    fn reduced_step(
-        h: &Mat7,
-        g: &Vec7,
-        work: &[usize],
-        rows: &[LinearRow; MAX_ROWS],
-        factor: &mut Option<([bool; N], Cholesky<Real, Const<N>>)>,
-    ) -> Option<(Vec7, [Real; N])> {
+    /// `factor`: `H⁻¹` with the fixed variables' rows and columns those of the identity, from the
+    /// Cholesky factor of the last call, and the variables it fixed, reused if the same ones are
+    /// fixed now. Its products need no divisions (the triangular solves of the factor take one per
+    /// entry, on chains of dependent operations).
+    fn reduced_step(h: &Mat7, g: &Vec7, work: &[usize], rows: &[LinearRow; MAX_ROWS], factor: &mut Option<([bool; N], Mat7)>) -> Option<(Vec7, [Real; N])> {
         let mut rhs = -g;
         let mut fixed = [false; N];
         for &c in work.iter().filter(|&&c| c < 2 * N) {
@@ -244,9 +240,9 @@ impl ActiveSetQp {
                 hr.column_mut(j).fill(0.0);
                 hr[(j, j)] = 1.0;
             }
-            *factor = Some((fixed, hr.cholesky()?));
+            *factor = Some((fixed, cholesky_inverse(hr.cholesky()?.l_dirty())));
         }
-        let chol = &factor.as_ref()?.1;
+        let h_inv = &factor.as_ref()?.1;
         let free = |a: &Vec7| Vec7::from_fn(|j, _| if fixed[j] { 0.0 } else { a[j] });
         // The working rows (their slots in `work`) and their free parts.
         let mut slots = [0usize; MAX_ROWS];
@@ -256,10 +252,10 @@ impl ActiveSetQp {
         for (s, &c) in work.iter().enumerate().filter(|(_, &c)| c >= 2 * N) {
             slots[nr] = s;
             a_free[nr] = free(&rows[c - 2 * N].a);
-            y[nr] = chol.solve(&a_free[nr]);
+            y[nr] = h_inv * a_free[nr];
             nr += 1;
         }
-        let p0 = chol.solve(&rhs);
+        let p0 = h_inv * rhs;
         let mut mu_rows = [0.0; MAX_ROWS];
         if nr > 0 {
             // (A H⁻¹ Aᵀ) μ = A p0, then p = p0 − H⁻¹ Aᵀ μ.
