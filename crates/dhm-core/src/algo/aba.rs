@@ -165,11 +165,13 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
 }
 
 /// Updates the result of the last [`aba`] on `data` for a change `dtau` of its joint torques,
-/// everything else of that call held: `data.ddq += M⁻¹ dtau` (M at that call's q), and its
-/// bias forces, accelerations and `u` with it, so that [`base_wrench`] gives the support under
-/// the new torques. ABA is linear in τ: with the factors it left (`U`, `D`, the transforms),
-/// the change costs passes 2 and 3 on six-vectors only, a fraction of a whole ABA. `dtau` has
-/// length nv (not checked: a crate-internal caller passes its own model's torques).
+/// everything else of that call held: `data.ddq += M⁻¹ dtau` (M at that call's q), and the
+/// roots' accelerations and bias forces with it, so that [`base_wrench`] gives the support under
+/// the new torques (the other bodies' `a`, `pa` and `u` stay the last ABA's: nothing reads them,
+/// and a further change needs only the factors). ABA is linear in τ: with the factors it left
+/// (`U`, `D`, the transforms), the change costs passes 2 and 3 on six-vectors only, a fraction
+/// of a whole ABA. `dtau` has length nv (not checked: a crate-internal caller passes its own
+/// model's torques).
 pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     let bodies = model.bodies();
     let dtau = dtau.as_slice();
@@ -201,12 +203,13 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
         if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
             let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) * data.d_inv[i];
             data.ddq.as_mut_slice()[d] += dqdd;
-            data.u[i] += data.du[i];
             da.angular += ax * dqdd;
         }
         data.da[i] = da;
-        data.a[i] += da;
-        data.pa[i] += data.dpa[i];
+        if b.parent.is_none() {
+            data.a[i] += da;
+            data.pa[i] += data.dpa[i];
+        }
     }
 }
 
