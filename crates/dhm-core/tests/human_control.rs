@@ -326,14 +326,26 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     // A finite but absurd wrench drives the state to infinity: the step fails, naming the state
     // entry, and leaves the state as it was, the IK solutions of a moved target included
     // (regression: they were kept).
-    let before = h.state().clone();
-    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
+    // The arm moves for a while first, so that the read-access poses are not the last stage's.
     let mut moved = h.outputs().limbs[0].tip_pose;
     moved.translation.x += 0.05;
+    for _ in 0..20 {
+        h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets([Some(moved), None, None, None])).unwrap();
+    }
+    moved.translation.x += 0.05;
+    let before = h.state().clone();
+    let kinematics_before = h.kinematics().clone();
+    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
     let inputs = StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w).with_targets([Some(moved), None, None, None]);
     let e = h.step(DT, &inputs).unwrap_err();
     assert!(e.to_string().contains("non-finite value in state"), "{e}");
     assert_eq!(h.state(), &before);
+    // The read-access kinematics too (the step's first stage works on them in place).
+    let k = h.kinematics();
+    assert_eq!(
+        (&k.world_from_body, &k.parent_from_body, &k.v),
+        (&kinematics_before.world_from_body, &kinematics_before.parent_from_body, &kinematics_before.v)
+    );
     let mut bad = h.state().clone();
     bad.x[40] = f64::NAN;
     let e = h.set_state(bad).unwrap_err();

@@ -61,8 +61,11 @@ impl Human {
         // external wrenches in body frames stay the last evaluation's.
         if !held_body {
             if q.as_slice() == self.kin_q.as_slice() {
-                self.data.parent_from_body.copy_from_slice(&self.kin.parent_from_body);
-                self.data.world_from_body.copy_from_slice(&self.kin.world_from_body);
+                // Lent for the rest of the step, a swap rather than a copy: `Human::step` writes
+                // the read-access kinematics anew at its end, or on an error.
+                std::mem::swap(&mut self.data.parent_from_body, &mut self.kin.parent_from_body);
+                std::mem::swap(&mut self.data.world_from_body, &mut self.kin.world_from_body);
+                self.kin_q.fill(Real::NAN);
                 algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
             } else {
                 algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;

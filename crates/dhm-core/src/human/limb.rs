@@ -10,7 +10,7 @@ use crate::anthropometry::LimbChain;
 use crate::control::adaptive::{adaptive_terms_row_major, freeze_learning_row_major};
 use crate::control::{filter, limit_torque, AdaptiveBounds, LimbGains};
 use crate::ik::{IkError, IkResult, IkTarget, LimbIk};
-use crate::math::{DVec, Mat7, Real, Vec3, Vec7};
+use crate::math::{DVec, Real, Vec3, Vec7};
 use crate::model::{BaseMotion, BodyId, Data, SubModel};
 use crate::spatial::{Force, Motion, SpatialTransform};
 use nalgebra::Vector4;
@@ -290,8 +290,12 @@ impl LimbCtl {
                 out.utilisation.as_mut_slice()[d] = util[j];
             }
             let lo = &mut out.limbs[k];
-            lo.k_a = Mat7::from_row_slice(adaptive.0);
-            lo.d_a = Mat7::from_row_slice(adaptive.1);
+            // Row by row: `Mat7::from_row_slice` builds the whole matrix in registers first,
+            // spilling most of it to the stack and back.
+            for r in 0..7 {
+                lo.k_a.row_mut(r).copy_from_slice(&adaptive.0[7 * r..7 * r + 7]);
+                lo.d_a.row_mut(r).copy_from_slice(&adaptive.1[7 * r..7 * r + 7]);
+            }
             lo.gamma = terms.gamma;
             lo.base_pose = m.base.world_from_base;
             lo.base_pose_filtered = base_f.world_from_base;

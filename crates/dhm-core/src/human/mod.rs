@@ -408,6 +408,8 @@ impl Human {
         self.stages = stages;
         if outcome.is_err() {
             self.state.q_ik.copy_from(&self.q_ik0);
+            // The first stage may have taken the read-access poses (`derivative_at`).
+            self.update_kinematics();
         }
         self.out.seat_reaction = outcome?;
         self.state.t += dt;
