@@ -37,7 +37,7 @@ pub fn skew(v: &Vec3) -> Mat3 {
 /// read): `L⁻¹` by forward substitution with one reciprocal per row, then `L⁻ᵀ L⁻¹`, symmetric bit
 /// for bit. Seven divisions where solving `L Lᵀ X = I` column by column (nalgebra's
 /// `Cholesky::inverse`) takes 98, each on a chain of dependent operations.
-pub fn cholesky_inverse(l: &Mat7) -> Mat7 {
+pub(crate) fn cholesky_inverse(l: &Mat7) -> Mat7 {
     // m = L⁻¹, lower triangular: row i from rows 0..i.
     let mut m = [[0.0; 7]; 7];
     for i in 0..7 {
