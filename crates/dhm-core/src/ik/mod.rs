@@ -580,6 +580,11 @@ impl LimbIk {
             let known = prev_cost < Real::INFINITY;
             if known {
                 slow = if cost > (1.0 - 1e-3) * prev_cost { slow + 1 } else { 0 };
+            } else if iterations == 0 && ev.collision.is_some_and(|c| (c.0 - s.collision_margin).abs() <= s.position_tolerance) {
+                // A start held on the torso prism's margin (the last call's end, stalled there
+                // while the target moves into the prism): one step without progress is a stall,
+                // not three. A function of the start, so a warm-started call is a fresh one.
+                slow = 2;
             }
             let stalled = last_step < s.stall_tolerance || slow >= 3 || (known && had_posture && !polishing && cost > prev_cost);
             prev_cost = cost;
