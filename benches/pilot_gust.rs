@@ -1,4 +1,4 @@
-//! `pilot_gust/step`: one coupled step of the pilot-in-the-loop gust study (issue 6) — gust,
+//! `pilot_gust/step`: one coupled step of the pilot-in-the-loop gust study — gust,
 //! roll PID, stick reference, human (IK every step, motor control, ABA on 34 DOF), grip, stick,
 //! aircraft — at dt = 1 ms, during the gust, with the scenario's integrator (`step`: Heun with
 //! the body held) and with Heun, RK4 and the split integrator (`step_heun`, `step_rk4`,

@@ -1,4 +1,4 @@
-//! The default run of a scenario against a reference run (issue 13): the same conditions with
+//! The default run of a scenario against a reference run: the same conditions with
 //! RK4 at a quarter of the step.
 //!
 //! ```text

@@ -1,4 +1,4 @@
-//! What decides the reduced-strength (RS) finding (issue 15, part 4): the paper's RS pilot
+//! What decides the reduced-strength (RS) finding: the paper's RS pilot
 //! saturates the shoulder's rotation within the gust, its full-strength (FS) pilot does not.
 //!
 //! ```text
@@ -23,7 +23,7 @@
 //!   limits scaled by `n_G` so that it commands the same surface angles;
 //! * the arm's PD bandwidth `natural_frequency_rad_s` (built-in 12 rad/s; 6 and 24);
 //! * the seat back and harness (built-in on; off, as in the paper);
-//! * the trim device (built-in tab; a trim spring, the model before issue 15).
+//! * the trim device (built-in tab; a trim spring: a constant moment).
 
 use dhm::scenario::{Condition, Scenario, StickCoupling};
 use dhm::study::run_condition;
@@ -88,7 +88,7 @@ fn variants() -> Vec<Variant> {
         Variant { input: "arm PD bandwidth", value: "6 rad/s", edit: Edit::Override("natural_frequency_rad_s", 6.0) },
         Variant { input: "arm PD bandwidth", value: "24 rad/s", edit: Edit::Override("natural_frequency_rad_s", 24.0) },
         Variant { input: "seat back and harness", value: "off (the paper)", edit: Edit::NoRestraint },
-        Variant { input: "trim device", value: "spring (before issue 15)", edit: Edit::Cockpit("trim_device = \"tab\"", "trim_device = \"spring\"") },
+        Variant { input: "trim device", value: "spring (constant moment)", edit: Edit::Cockpit("trim_device = \"tab\"", "trim_device = \"spring\"") },
     ]
 }
 

@@ -1,6 +1,6 @@
 //! Stick forces of the built-in cockpit and Airplane A at the paper's trim (1500 m, 67.09 m/s),
-//! beside the limits and guidance of 14 CFR 23 / CS-23 for a stick-controlled aircraft (issue 15,
-//! part 3; the values and paragraphs are in `data/cockpit_centre_stick.toml`, `[stick]`).
+//! beside the limits and guidance of 14 CFR 23 / CS-23 for a stick-controlled aircraft
+//! (the values and paragraphs are in `data/cockpit_centre_stick.toml`, `[stick]`).
 //!
 //! ```text
 //! cargo run --release --example stick_forces [scenario.toml]

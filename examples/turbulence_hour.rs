@@ -1,4 +1,4 @@
-//! An hour of turbulence (issue 16): the pilot in the loop of the paper's study
+//! An hour of turbulence: the pilot in the loop of the paper's study
 //! (`dhm::coupled::CoupledSim`, `data/scenario_paper.toml`, condition `FS_Tr0.1`) flies one
 //! simulated hour in moderate Dryden turbulence (MIL-F-8785C / MIL-HDBK-1797 at 1500 m:
 //! σ = 3.18 m/s on every axis, L = 1750 ft, seeded; the scenario's 1-cosine gust is replaced by

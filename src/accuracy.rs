@@ -1,5 +1,5 @@
 //! How far a run of a condition is from a reference run of the same condition: the bar a
-//! faster integration scheme or step must meet before it becomes a default (issue 13). The
+//! faster integration scheme or step must meet before it becomes a default. The
 //! reference is the same scenario with a smaller step ([`reference_scenario`]: RK4 at dt/4, the
 //! IK at the run's rate); the two are compared on what the study reports:
 //!
@@ -20,7 +20,7 @@ use dhm_core::Integrator;
 use std::fmt;
 
 /// The bar a run must meet: every summary peak within 1 % of the reference's, every summary
-/// series within 2 % of its peak (issue 13).
+/// series within 2 % of its peak.
 pub const PEAK_TOLERANCE: f64 = 0.01;
 /// See [`PEAK_TOLERANCE`].
 pub const SERIES_TOLERANCE: f64 = 0.02;

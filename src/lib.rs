@@ -10,7 +10,7 @@
 //! plotters), `mcap` (MCAP logs through the Foxglove SDK), `rapier` (rapier3d-f64); off by default
 //! `live` (the live view: the SDK's WebSocket server). A host that embeds only the human and the
 //! coupling uses `default-features = false`.
-// No `expect` in library code either (issue 16): a panic only for a broken internal invariant,
+// No `expect` in library code either: a panic only for a broken internal invariant,
 // allowed where it is one, with the reason beside it. Unit tests may expect.
 #![cfg_attr(not(test), deny(clippy::expect_used))]
 

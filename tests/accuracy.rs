@@ -1,4 +1,4 @@
-//! The default run (Heun with the body held, at 1 ms) against a reference run (issue 13): RK4 at a quarter of the
+//! The default run (Heun with the body held, at 1 ms) against a reference run: RK4 at a quarter of the
 //! step, the IK at the run's rate ([`dhm::accuracy`], `examples/accuracy.rs`). The summary's
 //! peaks within 1 %, the same most loaded joint, the summary's series within 2 % of their
 //! peaks; over 5 s (the gust and the recovery) for the two conditions closest to the bar. And the
@@ -38,7 +38,7 @@ fn a_round_off_change_of_the_gust_moves_the_run_by_as_little() {
     // The run against itself with the gust amplitude changed by a relative 1e-12: a well-posed
     // run moves by about as much. With the left hand's rest pose out of the arm's reach (its IK
     // stalled off the target at every call) it moved by 1.9 % of the shoulder-rotation
-    // utilisation's peak near t = 1.09 s (issue 13).
+    // utilisation's peak near t = 1.09 s.
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
     let mut twin = s.clone();

@@ -1,4 +1,4 @@
-//! The paper's stick coupling (issue 15, part 1): the stick follows the hand's grip point, the
+//! The paper's stick coupling: the stick follows the hand's grip point, the
 //! hand receives only the hinge torques' force through the lever arm, and the keys that choose
 //! the coupling (and the trim device) refuse unknown values naming the key and the accepted ones.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing

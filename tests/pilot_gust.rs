@@ -1,4 +1,4 @@
-//! The coupled pilot-in-the-loop gust study (issue 6): runs to the end, trim is an equilibrium,
+//! The coupled pilot-in-the-loop gust study: runs to the end, trim is an equilibrium,
 //! the paper's qualitative findings (paper IV), determinism, malformed scenarios.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 

@@ -1,4 +1,4 @@
-//! The human on rapier bodies (issue 11): Newton's third law on a free-floating body, a fixed
+//! The human on rapier bodies: Newton's third law on a free-floating body, a fixed
 //! body reproduces the plain `Human::step` run, a lever held against its return spring, and bad
 //! input rejected before anything is stepped.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing

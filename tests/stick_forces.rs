@@ -1,4 +1,4 @@
-//! The trim tabs' hinge moment scales with dynamic pressure (issue 15, part 2), and the stick
+//! The trim tabs' hinge moment scales with dynamic pressure, and the stick
 //! forces at trim (part 3): the static gradients against the hinge-moment formula, the pull-up
 //! that the elevator force per g is taken from.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing

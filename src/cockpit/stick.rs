@@ -28,7 +28,7 @@
 //! constant ratio and cancels). The stick sees `(H + H_tab)/n_G`, so at the trimmed surface
 //! angles and angle of attack the stick force is zero at any q̄: the stick's zero-force point
 //! stays at the trim deflection as q̄ changes in a gust. A trim *spring* (bungee) instead adds a
-//! constant moment `−H_trim`, independent of q̄ (this model before issue 15); it is kept as the
+//! constant moment `−H_trim`, independent of q̄ (a trim spring); it is kept as the
 //! cockpit file's `stick.trim_device = "spring"` ([`TrimDevice`]).
 //!
 //! # Dynamics

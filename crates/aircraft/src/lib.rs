@@ -25,7 +25,7 @@
 //! # Ok::<(), aircraft::AircraftError>(())
 //! ```
 #![warn(missing_docs)]
-// No `expect` in library code either (issue 16): a panic only for a broken internal invariant,
+// No `expect` in library code either: a panic only for a broken internal invariant,
 // allowed where it is one, with the reason beside it. Unit tests may expect.
 #![cfg_attr(not(test), deny(clippy::expect_used))]
 

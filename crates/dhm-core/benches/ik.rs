@@ -1,4 +1,4 @@
-//! IK benchmarks (issue 3): `ik/arm_warm` (one call tracking a slowly moving target, warm
+//! IK benchmarks: `ik/arm_warm` (one call tracking a slowly moving target, warm
 //! started — the pilot's case), `ik/arm_cold` (a far new target), `ik/all_limbs` (one warm call
 //! on each of four limbs), for both QP backends. Iterations per call are printed.
 

@@ -7,7 +7,7 @@
 //! Conventions: SI units and radians; spatial vectors `[angular; linear]`; transforms named
 //! `a_from_b`; human frames x forward, y left, z up in the upright reference posture.
 #![warn(missing_docs)]
-// No `expect` in library code either (issue 16): a panic only for a broken internal invariant,
+// No `expect` in library code either: a panic only for a broken internal invariant,
 // allowed where it is one, with the reason beside it. Unit tests may expect.
 #![cfg_attr(not(test), deny(clippy::expect_used))]
 

@@ -1,4 +1,4 @@
-//! The `Human` in closed loop (issue 4): posture holding, tracking, the reaction-time argument,
+//! The `Human` in closed loop: posture holding, tracking, the reaction-time argument,
 //! adaptive impedance in a divergent force field, torque limits, save/restore and bad input.
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 

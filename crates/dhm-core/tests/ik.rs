@@ -1,4 +1,4 @@
-//! Tests of the limb IK (issue 3): convergence, limits, reach, nullspace posture, STM natural
+//! Tests of the limb IK: convergence, limits, reach, nullspace posture, STM natural
 //! posture and mirroring, torso collision, continuity, bad input, settings (the QP backends:
 //! `ik_qp.rs`).
 #![allow(clippy::unwrap_used)] // fixed test data

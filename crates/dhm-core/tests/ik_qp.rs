@@ -1,4 +1,4 @@
-//! Tests of the IK's QP backends (issue 3): the active-set solver and Clarabel against an
+//! Tests of the IK's QP backends: the active-set solver and Clarabel against an
 //! independent projected-gradient solver and each other, with bounds and collision rows.
 #![allow(clippy::unwrap_used)] // fixed test data
 
