@@ -11,14 +11,23 @@
 //! newest scene sample every [`LiveOptions::tf_period_s`] of simulated time — and paced to
 //! [`LiveOptions::speed`] × real time; the file written at the end keeps every sample. The server
 //! binds 127.0.0.1 only: nothing is served beyond the machine.
+//!
+//! A client cannot hold up the run: the server queues what it sends per client and drops the
+//! oldest data when a client falls behind (the SDK's server; a client whose queue of protocol
+//! messages fills is disconnected). Stopping the server (or dropping the [`LiveView`]) closes
+//! every connection, also one that stopped reading or never finished its handshake.
 
 use super::mcap::LogChannels;
 use super::{RecordError, Recorder};
 use foxglove::websocket::Capability;
 use foxglove::{Context, WebSocketServer, WebSocketServerHandle};
+use std::future::Future;
 use std::net::SocketAddr;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
+
+/// How long stopping waits for the clients' connections to close before it cuts them.
+const STOP_GRACE: Duration = Duration::from_secs(2);
 
 /// How the live view serves a run.
 #[derive(Debug, Clone, PartialEq)]
@@ -45,7 +54,8 @@ impl Default for LiveOptions {
     }
 }
 
-/// The live server and where the current run's stream stands.
+/// The live server and where the current run's stream stands. Dropping it stops the server
+/// ([`LiveView::stop`]).
 pub struct LiveView {
     ctx: Arc<Context>,
     server: Option<WebSocketServerHandle>,
@@ -166,13 +176,54 @@ impl LiveView {
         Ok(())
     }
 
-    /// Stops the server and waits for its tasks to end.
+    /// Stops the server: sends every client a close frame and waits up to 2 s for the
+    /// connections to close, then cuts those left (a client that does not read, a connection
+    /// that never finished its handshake).
     pub fn stop(mut self) {
+        self.shutdown();
+    }
+
+    fn shutdown(&mut self) {
         if let Some((_, ch)) = self.channels.take() {
             ch.close();
         }
         if let Some(s) = self.server.take() {
-            s.stop().wait_blocking();
+            // The SDK's shutdown waits for every connection's task, and a task that writes to a
+            // client that does not read, or awaits a handshake that never comes, waits forever.
+            // Dropping the shutdown handle aborts the tasks left, which closes their sockets.
+            poll_for(s.stop().wait(), STOP_GRACE);
         }
+    }
+}
+
+impl Drop for LiveView {
+    /// The SDK's server runs on when its handle is dropped (its port bound); this stops it.
+    fn drop(&mut self) {
+        self.shutdown();
+    }
+}
+
+/// Polls `fut` on this thread until it completes or `limit` has passed, then drops it. The
+/// future needs no runtime of its own (the SDK's tasks run on the SDK's).
+fn poll_for(fut: impl Future<Output = ()>, limit: Duration) {
+    struct Unpark(std::thread::Thread);
+    impl std::task::Wake for Unpark {
+        fn wake(self: Arc<Self>) {
+            self.0.unpark();
+        }
+    }
+    let waker = std::task::Waker::from(Arc::new(Unpark(std::thread::current())));
+    let mut cx = std::task::Context::from_waker(&waker);
+    let mut fut = std::pin::pin!(fut);
+    let end = Instant::now() + limit;
+    loop {
+        if fut.as_mut().poll(&mut cx).is_ready() {
+            return;
+        }
+        let left = end.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return;
+        }
+        std::thread::park_timeout(left);
     }
 }
