@@ -22,8 +22,9 @@ use rand::{RngCore, SeedableRng};
 use std::collections::BTreeMap;
 use std::io::Read;
 use std::net::{Shutdown, TcpStream};
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicU64, AtomicUsize, Ordering};
 use std::sync::mpsc;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 use tungstenite::client::IntoClientRequest;
 use tungstenite::{Message, WebSocket};
@@ -110,6 +111,8 @@ struct Client {
     times: Vec<u64>,
     /// The server's close frame arrived.
     closed_by_server: bool,
+    /// Where to publish the last time message received, if anywhere.
+    time_slot: Option<Arc<AtomicU64>>,
 }
 
 impl Client {
@@ -136,6 +139,7 @@ impl Client {
             counts: BTreeMap::new(),
             times: Vec::new(),
             closed_by_server: false,
+            time_slot: None,
         };
         c.pump_until("the run's channels are advertised", |c| c.channels.len() == 3);
         c
@@ -188,7 +192,12 @@ impl Client {
                         self.data.push((topic.clone(), log_time, b[13..].to_vec()));
                     }
                 }
-                0x02 => self.times.push(u64_le(&b[1..])),
+                0x02 => {
+                    self.times.push(u64_le(&b[1..]));
+                    if let Some(slot) = &self.time_slot {
+                        slot.store(u64_le(&b[1..]), Ordering::SeqCst);
+                    }
+                }
                 other => panic!("unexpected binary opcode {other}"),
             },
             Message::Close(_) => self.closed_by_server = true,
@@ -274,6 +283,9 @@ struct Stage {
     acked: Vec<AtomicUsize>,
     /// Messages the client connected throughout has received: /signals, /tf, time.
     good: [AtomicUsize; 3],
+    /// Per scripted client: the last time message it received while it reads, or `u64::MAX`
+    /// (not connected, stalled, closing, or no time message yet since it connected).
+    times: Vec<Arc<AtomicU64>>,
     /// The server is stopped (the clients left connected may then read to their end).
     stopped: AtomicBool,
 }
@@ -332,6 +344,12 @@ impl RunObserver for Gate<'_> {
                     || got.load(Ordering::SeqCst) >= want[k],
                     || std::thread::sleep(Duration::from_millis(1)),
                 );
+            }
+            // And every other client that reads has caught up with the time of this step, so
+            // no client's queues fill for lag alone.
+            let t = nanos(rec.row(rec.len() - 1)[0]);
+            for (k, slot) in self.stage.times.iter().enumerate() {
+                wait_until(&format!("client {k} catches up"), || slot.load(Ordering::SeqCst) >= t, || std::thread::sleep(Duration::from_millis(1)));
             }
             self.stage.advance(1 + i / STEPS_PER_PHASE);
         }
@@ -405,6 +423,7 @@ fn churner(port: u16, stage: &Stage, me: usize, script: &[(usize, Act)]) -> usiz
                 for t in topics {
                     c.subscribe(t);
                 }
+                c.time_slot = Some(stage.times[me].clone());
                 (client, stalled) = (Some(c), false);
             }
             Act::Subscribe(t) => client.as_mut().unwrap().subscribe(t),
@@ -415,9 +434,15 @@ fn churner(port: u16, stage: &Stage, me: usize, script: &[(usize, Act)]) -> usiz
                     c.unsubscribe(t);
                 }
             }
-            Act::Stall => stalled = true,
+            Act::Stall => {
+                stalled = true;
+                client.as_mut().unwrap().time_slot = None;
+                stage.times[me].store(u64::MAX, Ordering::SeqCst);
+            }
             Act::Fin | Act::Rst | Act::Polite => {
                 let mut c = client.take().unwrap();
+                c.time_slot = None;
+                stage.times[me].store(u64::MAX, Ordering::SeqCst);
                 received += c.counts.values().map(|x| x.0).sum::<usize>();
                 match act {
                     Act::Fin => c.ws.get_ref().shutdown(Shutdown::Both).unwrap(),
@@ -455,6 +480,7 @@ fn malformed(port: u16, stage: &Stage, me: usize) -> Vec<(u64, String)> {
     wait_until("phase 1", || stage.phase() >= 1, || std::thread::sleep(Duration::from_millis(1)));
     let mut c = Client::connect(port, false);
     c.subscribe(TOPIC_SIGNALS);
+    c.time_slot = Some(stage.times[me].clone());
     let (tf, scene) = (c.channel_id(TOPIC_TF), c.channel_id(TOPIC_SCENE));
     stage.ack(me, 2);
 
@@ -529,6 +555,8 @@ fn malformed(port: u16, stage: &Stage, me: usize) -> Vec<(u64, String)> {
     assert_eq!(c.statuses.len(), statuses_before + wants.len(), "{:?}", &c.statuses[statuses_before..]);
     c.pump_until("served after the binary garbage", |c| c.received_on_held(TOPIC_SIGNALS) > signals_before);
     // A frame beyond the server's 16 MiB limit: the server drops this client.
+    c.time_slot = None;
+    stage.times[me].store(u64::MAX, Ordering::SeqCst);
     let _ = c.ws.send(Message::Binary(vec![0xab; 17 << 20].into()));
     c.pump_to_end();
     stage.ack(me, usize::MAX);
@@ -671,6 +699,7 @@ fn the_live_view_survives_its_clients_and_leaves_the_run_and_its_files_as_withou
         reached: AtomicUsize::new(0),
         acked: (0..14).map(|_| AtomicUsize::new(0)).collect(),
         good: Default::default(),
+        times: (0..14).map(|_| Arc::new(AtomicU64::new(u64::MAX))).collect(),
         stopped: AtomicBool::new(false),
     };
 
