@@ -3,12 +3,13 @@
 //! speak the Foxglove WebSocket protocol from its specification (JSON text frames; binary
 //! frames `0x01` message data: u32 subscription id, u64 log time, payload; `0x02` time: u64).
 //!
-//! The run goes in phases of simulated time. At a phase's step the run waits until the client
-//! connected throughout has received everything sent so far (the server's per-client queue never
-//! overflows, so its counts are exact) and every other client has done its part of the phase
-//! (connect, subscribe, unsubscribe, stall, drop, send garbage); the server works on what they
-//! sent while the run goes on. Nothing depends on the machine's speed: every wait has a generous
-//! guard that only fails a test that would hang.
+//! The run goes in phases of simulated time (250 steps). At a phase's step the run waits until
+//! the client connected throughout has received everything sent so far (its queue on the server
+//! never overflows, so its counts are exact), every other client that reads has caught up with
+//! the time, and every client has done its part of the phase (connect, subscribe, unsubscribe,
+//! stall, drop, send garbage); the server works on what they sent while the run goes on.
+//! Nothing depends on the machine's speed: every wait has a generous guard that only fails a
+//! test that would hang.
 #![allow(clippy::unwrap_used, clippy::expect_used)] // tests unwrap: a failure is the test failing
 
 use dhm::coupled::{CoupledError, CoupledSim};
