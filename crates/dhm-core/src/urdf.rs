@@ -1,4 +1,5 @@
-//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous and fixed joints.
+//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous and fixed joints,
+//! with a frame of every link and joint.
 //!
 //! # Mapping
 //!
@@ -11,6 +12,23 @@
 //! | `<dhm:limits q_min q_max tau_min tau_max velocity>` (extension, namespace [`DHM_NS`]) | the exact limits, asymmetric torque limits included; they take precedence over `<limit>` |
 //! | `<dhm:frame name link xyz rpy>` (extension, child of `<robot>`) | an operational [`Frame`](crate::Frame) |
 //! | the root link | if it has no `<inertial>` (or zero mass) it is the base frame itself; otherwise it becomes a body welded to the base by a fixed joint `base_to_<link>` |
+//!
+//! # Frames
+//!
+//! As Pinocchio's URDF parser makes a BODY frame of every link and a JOINT or FIXED_JOINT frame
+//! of every joint, import makes a [`FrameKind::Link`] frame named after every link that is a
+//! body, at identity in that body, and a [`FrameKind::Joint`] frame named after every joint, at
+//! identity in its child link's body (URDF puts a child link's frame on its joint's frame, so the
+//! two coincide at every q). A link on a fixed joint is a body of its own here (not merged into
+//! its parent as in Pinocchio), so its frame is its own placement. The one link that is no frame
+//! is a massless root link: it is the base, whose pose is [`BaseMotion::world_from_base`](crate::BaseMotion).
+//! The `<dhm:frame>` frames come first, in file order, so a model's operational frames keep their
+//! indices through a round trip; then per body, in the order of the bodies, its link frame and its
+//! joint frame. A name is unique within a kind: a link and a joint may share one, and so may an
+//! operational frame and a link (the built-in human's `head`): [`Model::frame_id`] resolves such a
+//! name to the operational frame, refuses a link and a joint of one name naming both, and
+//! [`Model::frame_id_of`] looks a name up within one kind. Export writes the operational frames
+//! only (the others are the links and joints themselves).
 //!
 //! Rotations: URDF `rpy = (r, p, y)` means `R = Rz(y) · Ry(p) · Rx(r)` (roll about the fixed x
 //! axis first), exactly `nalgebra::Rotation3::from_euler_angles(r, p, y)`. URDF has no
@@ -34,7 +52,7 @@
 
 use crate::error::ModelError;
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::{BodyId, Joint, JointKind, JointLimits, Model, ModelBuilder};
+use crate::model::{BodyId, FrameKind, Joint, JointKind, JointLimits, Model, ModelBuilder};
 use crate::spatial::{Inertia, SpatialTransform};
 use nalgebra as na;
 use std::collections::HashMap;
@@ -198,7 +216,7 @@ pub fn to_urdf(model: &Model) -> String {
         }
         let _ = writeln!(s, "  </joint>");
     }
-    for f in model.frames() {
+    for f in model.frames().iter().filter(|f| f.kind == FrameKind::Operational) {
         let x = &f.body_from_frame;
         let _ = writeln!(
             s,
@@ -371,6 +389,8 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
     let mut b = ModelBuilder::new(name);
     let mut body_of: Vec<Option<BodyId>> = vec![None; links.len()];
     let mut reached = vec![false; links.len()];
+    // The links that became bodies, in the order they were added (depth first, as the build keeps).
+    let mut body_order: Vec<usize> = Vec::new();
     for &r in &roots {
         let (ln, node) = &links[r];
         let inertia = read_inertial(&cx, ln, *node)?;
@@ -378,6 +398,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
         if inertia.mass != 0.0 || inertia.inertia_com.iter().any(|&x| x != 0.0) {
             let id = b.add_body(ln.clone(), None, Joint::fixed(format!("base_to_{ln}"), SpatialTransform::identity()), inertia)?;
             body_of[r] = Some(id);
+            body_order.push(r);
         }
         reached[r] = true;
         stack.extend(children[r].iter().rev());
@@ -392,6 +413,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
             let inertia = read_inertial(&cx, ln, *node)?;
             let parent_body = body_of[link_index[&pj.parent]];
             body_of[i] = Some(b.add_body(ln.clone(), parent_body, joint, inertia)?);
+            body_order.push(i);
             stack.extend(children[i].iter().rev());
         }
     }
@@ -412,6 +434,13 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
         let xyz = cx.attr_vec3(&w, f, "xyz", Vec3::zeros())?;
         let rpy = cx.attr_vec3(&w, f, "rpy", Vec3::zeros())?;
         b.add_frame(fname, body, SpatialTransform::new(matrix_from_rpy(&rpy), xyz))?;
+    }
+    for &i in &body_order {
+        let Some(body) = body_of[i] else { continue };
+        b.add_frame_of_kind(links[i].0.clone(), FrameKind::Link, body, SpatialTransform::identity())?;
+        if let Some(pj) = &parent_joint[i] {
+            b.add_frame_of_kind(pj.name.clone(), FrameKind::Joint, body, SpatialTransform::identity())?;
+        }
     }
     let model = b.build()?;
     if let Err(e) = model.check_dynamics() {

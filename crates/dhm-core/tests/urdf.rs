@@ -1,12 +1,12 @@
 //! URDF export and import: round trips (human, random trees), the rpy convention, the import
 //! report, and bad input.
 
-use dhm_core::algo::{forward_kinematics, rnea, update_frame_placements};
+use dhm_core::algo::{forward_kinematics, forward_kinematics_vel, frame_jacobian, frame_velocity, rnea, update_frame_placements, ReferenceFrame};
 use dhm_core::anthropometry::HumanModel;
 use dhm_core::math::{DVec, Mat3, Vec3};
 use dhm_core::samples::random_tree;
 use dhm_core::urdf::{from_urdf_str, matrix_from_rpy, rpy_from_matrix, to_urdf, UrdfError};
-use dhm_core::{BaseMotion, JointKind, Model};
+use dhm_core::{BaseMotion, FrameKind, JointKind, Model};
 
 fn assert_same(a: &Model, b: &Model) {
     assert_eq!(a.num_bodies(), b.num_bodies());
@@ -31,9 +31,14 @@ fn assert_same(a: &Model, b: &Model) {
         }
     }
     assert_eq!(a.dof_names().collect::<Vec<_>>(), b.dof_names().collect::<Vec<_>>());
-    assert_eq!(a.frames().len(), b.frames().len());
-    for fa in a.frames() {
-        let fb = b.frame(b.frame_id(&fa.name).expect("frame survives"));
+    // The operational frames survive with their indices; the import adds link and joint frames.
+    let operational = |m: &Model| m.frames().iter().filter(|f| f.kind == FrameKind::Operational).count();
+    assert_eq!(operational(b), a.frames().len());
+    for (k, fa) in a.frames().iter().enumerate() {
+        let id = b.frame_id(&fa.name).expect("frame survives");
+        assert_eq!(id.0, k, "frame {} index", fa.name);
+        let fb = b.frame(id);
+        assert_eq!(fb.kind, FrameKind::Operational);
         assert_eq!(a.body(fa.body).name, b.body(fb.body).name);
         assert!((fa.body_from_frame.translation - fb.body_from_frame.translation).norm() < 1e-12);
         assert!((fa.body_from_frame.rotation - fb.body_from_frame.rotation).abs().max() < 1e-12);
@@ -205,4 +210,180 @@ fn a_joint_that_moves_no_inertia_is_reported_and_fails_the_dynamics_check() {
     imp.model.check_dynamics().expect("point mass off the axis");
     assert!(imp.warnings.iter().all(|w| !w.contains("moves no inertia")), "{:?}", imp.warnings);
     HumanModel::builtin_male().expect("human").model.check_dynamics().expect("the built-in human");
+}
+
+fn rot(axis: Vec3, angle: f64) -> Mat3 {
+    nalgebra::Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle).into_inner()
+}
+
+/// A chain on a massless root link `world`: revolute `shoulder` (z, 1 m up) to `upper`, revolute
+/// `elbow` (y, 0.4 m along x) to `fore`, fixed `tool_mount` (0.3 m along x, yawed 90°) to `tool`,
+/// fixed `cam_mount` on `upper` to the massless `camera`; a `<dhm:frame>` `tip` on `tool`.
+const CHAIN: &str = r#"<robot name="chain" xmlns:dhm="https://github.com/dhm-rs/dhm/urdf">
+  <link name="world"/>
+  <link name="upper"><inertial><origin xyz="0.2 0 0"/><mass value="2"/><inertia ixx="0.01" iyy="0.05" izz="0.05"/></inertial></link>
+  <link name="fore"><inertial><origin xyz="0.15 0 0"/><mass value="1"/><inertia ixx="0.005" iyy="0.02" izz="0.02"/></inertial></link>
+  <link name="tool"><inertial><mass value="0.5"/><inertia ixx="0.001" iyy="0.001" izz="0.001"/></inertial></link>
+  <link name="camera"/>
+  <joint name="shoulder" type="continuous"><parent link="world"/><child link="upper"/><origin xyz="0 0 1"/><axis xyz="0 0 1"/></joint>
+  <joint name="elbow" type="continuous"><parent link="upper"/><child link="fore"/><origin xyz="0.4 0 0"/><axis xyz="0 1 0"/></joint>
+  <joint name="tool_mount" type="fixed"><parent link="fore"/><child link="tool"/><origin xyz="0.3 0 0" rpy="0 0 1.5707963267948966"/></joint>
+  <joint name="cam_mount" type="fixed"><parent link="upper"/><child link="camera"/><origin xyz="0.1 0 0.05" rpy="0.2 0 0"/></joint>
+  <dhm:frame name="tip" link="tool" xyz="0 0.05 0" rpy="0 0 0"/>
+</robot>"#;
+
+#[test]
+fn every_link_but_a_massless_root_and_every_joint_is_a_named_frame() {
+    let m = from_urdf_str(CHAIN).expect("import").model;
+    // The <dhm:frame> first, then a link and a joint frame per body; `world` is the base.
+    let names: Vec<(&str, FrameKind)> = m.frames().iter().map(|f| (f.name.as_str(), f.kind)).collect();
+    assert_eq!(names[0], ("tip", FrameKind::Operational));
+    assert_eq!(m.frames().len(), 1 + 2 * 4);
+    for link in ["upper", "fore", "tool", "camera"] {
+        let f = m.frame(m.frame_id(link).expect(link));
+        assert_eq!((f.kind, m.body(f.body).name.as_str()), (FrameKind::Link, link));
+    }
+    for (joint, child) in [("shoulder", "upper"), ("elbow", "fore"), ("tool_mount", "tool"), ("cam_mount", "camera")] {
+        let f = m.frame(m.frame_id(joint).expect(joint));
+        assert_eq!((f.kind, m.body(f.body).name.as_str()), (FrameKind::Joint, child));
+    }
+    let e = m.frame_id("world").expect_err("the massless root is the base");
+    assert!(e.to_string().contains("unknown frame 'world'"), "{e}");
+    // A root link with mass is a body on an invented fixed joint: a link frame, no joint frame.
+    let xml =
+        CHAIN.replace("<link name=\"world\"/>", "<link name=\"world\"><inertial><mass value=\"9\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link>");
+    let m = from_urdf_str(&xml).expect("import").model;
+    assert_eq!(m.frame(m.frame_id("world").expect("a body now")).kind, FrameKind::Link);
+    assert!(m.frame_id("base_to_world").is_err());
+}
+
+#[test]
+fn a_frames_pose_is_its_parent_bodys_pose_times_its_placement() {
+    // On random trees through URDF: each joint frame at its parent's link frame (or the base)
+    // times the joint's placement and rotation, built here from the model's joints; each link
+    // frame on its joint frame; and every frame at its body's pose times its placement.
+    for seed in 0..10 {
+        let m = from_urdf_str(&to_urdf(&random_tree(12, seed))).expect("import").model;
+        let mut d = m.make_data();
+        let world_from_base = dhm_core::spatial::SpatialTransform::new(rot(Vec3::new(0.3, -1.0, 0.4), 0.8), Vec3::new(0.5, -0.2, 1.5));
+        let q = DVec::from_fn(m.nv(), |i, _| (1.7 * i as f64 + seed as f64).sin() * 2.0);
+        forward_kinematics(&m, &mut d, &BaseMotion::fixed_at(world_from_base, Vec3::zeros()), &q).expect("fk");
+        update_frame_placements(&m, &mut d);
+        for (k, f) in m.frames().iter().enumerate() {
+            let want = d.world_from_body[f.body.0] * f.body_from_frame;
+            let got = &d.world_from_frame[k];
+            assert!((got.rotation - want.rotation).abs().max() < 1e-14 && (got.translation - want.translation).norm() < 1e-14, "{}", f.name);
+        }
+        for b in m.bodies() {
+            let j = &b.joint;
+            let parent = match b.parent {
+                Some(p) => d.world_from_frame[m.frame_id_of(&m.body(p).name, FrameKind::Link).expect("link frame").0],
+                None => world_from_base,
+            };
+            let motion = match (&j.kind, b.dof) {
+                (JointKind::Revolute { axis }, Some(i)) => rot(*axis, q[i]),
+                _ => Mat3::identity(),
+            };
+            let want = parent * j.parent_from_joint * dhm_core::spatial::SpatialTransform::new(motion, Vec3::zeros());
+            let id = m.frame_id_of(&j.name, FrameKind::Joint);
+            // The root body's joint is the import's own (the root link has mass): no joint frame.
+            let Ok(id) = id else {
+                assert!(b.parent.is_none() && j.name.starts_with("base_to_"), "{}", j.name);
+                continue;
+            };
+            for (what, got) in [("joint", &d.world_from_frame[id.0]), ("link", &d.world_from_frame[m.frame_id_of(&b.name, FrameKind::Link).expect("link").0])] {
+                assert!((got.rotation - want.rotation).abs().max() < 1e-13, "seed {seed}: {what} frame of {} rotation", j.name);
+                assert!((got.translation - want.translation).norm() < 1e-13, "seed {seed}: {what} frame of {} position", j.name);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_link_on_a_fixed_joint_is_a_frame_at_its_own_placement_by_hand() {
+    let m = from_urdf_str(CHAIN).expect("import").model;
+    let mut d = m.make_data();
+    let (q1, q2) = (0.7_f64, -0.4_f64);
+    let (v1, v2) = (1.5, -2.0);
+    let q = DVec::from_vec(vec![q1, q2]);
+    let v = DVec::from_vec(vec![v1, v2]);
+    assert_eq!(m.dof_names().collect::<Vec<_>>(), ["shoulder", "elbow"]);
+    forward_kinematics_vel(&m, &mut d, &BaseMotion::fixed(Vec3::zeros()), &q, &v).expect("fk");
+    update_frame_placements(&m, &mut d);
+    // tool = Rz(q1) [0.4 x] · Ry(q2) [0.3 x] · Rz(90°); the elbow at (0, 0, 1) + Rz(q1) 0.4 x.
+    let (c1, s1, c2, s2) = (q1.cos(), q1.sin(), q2.cos(), q2.sin());
+    let elbow = Vec3::new(0.4 * c1, 0.4 * s1, 1.0);
+    let arm = Vec3::new(0.3 * c1 * c2, 0.3 * s1 * c2, -0.3 * s2);
+    let tool_rot = rot(Vec3::z(), q1) * rot(Vec3::y(), q2) * rot(Vec3::z(), std::f64::consts::FRAC_PI_2);
+    for name in ["tool", "tool_mount"] {
+        let x = &d.world_from_frame[m.frame_id(name).expect(name).0];
+        assert!((x.translation - (elbow + arm)).norm() < 1e-14, "{name}: {:?}", x.translation);
+        assert!((x.rotation - tool_rot).abs().max() < 1e-14, "{name}");
+    }
+    // The camera, on the upper arm: Rz(q1) (0.1, 0, 0.05) + (0, 0, 1), rolled 0.2 rad.
+    let cam = &d.world_from_frame[m.frame_id("camera").expect("camera").0];
+    assert!((cam.translation - Vec3::new(0.1 * c1, 0.1 * s1, 1.05)).norm() < 1e-14);
+    assert!((cam.rotation - rot(Vec3::z(), q1) * rot(Vec3::x(), 0.2)).abs().max() < 1e-14);
+    // Jacobian (world axes at the tool): shoulder z × (p − (0,0,1)), elbow y' = Rz(q1) y at the elbow.
+    let p = elbow + arm;
+    let y1 = Vec3::new(-s1, c1, 0.0);
+    let j_sh = [Vec3::z(), Vec3::z().cross(&(p - Vec3::new(0.0, 0.0, 1.0)))];
+    let j_el = [y1, y1.cross(&arm)];
+    let tool = m.frame_id("tool").expect("tool");
+    let jac = frame_jacobian(&m, &mut d, tool, ReferenceFrame::LocalWorldAligned).clone();
+    for (col, [w, lin]) in [(0, j_sh), (1, j_el)] {
+        assert!((jac.fixed_view::<3, 1>(0, col) - w).norm() < 1e-14, "column {col} angular");
+        assert!((jac.fixed_view::<3, 1>(3, col) - lin).norm() < 1e-14, "column {col} linear");
+    }
+    // Its velocity in its own axes: the world twist rotated in.
+    let (w, lin) = (j_sh[0] * v1 + j_el[0] * v2, j_sh[1] * v1 + j_el[1] * v2);
+    let tw = frame_velocity(&m, &d, tool);
+    assert!((tw.angular - tool_rot.transpose() * w).norm() < 1e-14);
+    assert!((tw.linear - tool_rot.transpose() * lin).norm() < 1e-14);
+}
+
+#[test]
+fn a_link_and_a_joint_of_one_name_are_looked_up_by_kind() {
+    // The joint `elbow` named `upper`, as its parent link: two frames of one name, not one pose.
+    let xml = CHAIN.replace("joint name=\"elbow\"", "joint name=\"upper\"");
+    let m = from_urdf_str(&xml).expect("a link and a joint may share a name").model;
+    let e = m.frame_id("upper").expect_err("ambiguous").to_string();
+    assert!(e.contains("'upper'") && e.contains("link") && e.contains("joint"), "{e}");
+    let link = m.frame(m.frame_id_of("upper", FrameKind::Link).expect("link"));
+    let joint = m.frame(m.frame_id_of("upper", FrameKind::Joint).expect("joint"));
+    assert_eq!((m.body(link.body).name.as_str(), m.body(joint.body).name.as_str()), ("upper", "fore"));
+    assert!(m.frame_id_of("tip", FrameKind::Link).is_err());
+    // An operational frame of a link's name takes the name (a round trip keeps what it meant).
+    let xml = CHAIN.replace("<dhm:frame name=\"tip\"", "<dhm:frame name=\"tool\"");
+    let m = from_urdf_str(&xml).expect("import").model;
+    let f = m.frame(m.frame_id("tool").expect("tool"));
+    assert_eq!(f.kind, FrameKind::Operational);
+    assert!((f.body_from_frame.translation - Vec3::new(0.0, 0.05, 0.0)).norm() < 1e-15);
+    assert_eq!(m.frame(m.frame_id_of("tool", FrameKind::Link).expect("link")).body_from_frame.translation, Vec3::zeros());
+    // Two operational frames of one name are still refused.
+    let xml = CHAIN.replace("</robot>", "<dhm:frame name=\"tip\" link=\"fore\"/></robot>");
+    assert!(err(&xml).to_string().contains("duplicate frame name 'tip'"));
+}
+
+#[test]
+fn export_writes_the_operational_frames_only() {
+    let m = from_urdf_str(CHAIN).expect("import").model;
+    let text = to_urdf(&m);
+    assert_eq!(text.matches("<dhm:frame").count(), 1, "{text}");
+    let again = from_urdf_str(&text).expect("re-import").model;
+    // The base link `world` becomes `base` on export; the rest is the same frame for frame.
+    let frames = |m: &Model| m.frames().iter().map(|f| (f.name.clone(), f.kind, m.body(f.body).name.clone())).collect::<Vec<_>>();
+    assert_eq!(frames(&m), frames(&again));
+}
+
+#[test]
+fn floating_and_planar_joints_are_refused_naming_the_joint_and_its_line() {
+    for ty in ["floating", "planar"] {
+        let xml = format!(
+            "<robot>\n<link name=\"a\"/>\n<link name=\"b\"/>\n<joint name=\"free\" type=\"{ty}\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"
+        );
+        let e = err(&xml);
+        assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 4 } if joint == "free" && joint_type == ty), "{e}");
+        assert!(e.to_string().contains("'free' (line 4)"), "{e}");
+    }
 }

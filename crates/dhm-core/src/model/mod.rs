@@ -133,15 +133,43 @@ pub struct Body {
     pub(crate) massless: bool,
 }
 
-/// An operational frame fixed to a body (a grip point, a joint centre, …).
+/// What a frame stands for. A URDF import makes a [`FrameKind::Link`] frame of every link and a
+/// [`FrameKind::Joint`] frame of every joint (Pinocchio's BODY and JOINT / FIXED_JOINT frames);
+/// names are unique within a kind, so a link and a joint may share one (see [`Model::frame_id`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum FrameKind {
+    /// A point of interest the model's author named (a grip, a joint centre, `<dhm:frame>`).
+    #[default]
+    Operational,
+    /// A URDF link's frame: the link's body frame itself.
+    Link,
+    /// A URDF joint's frame: its child link's body frame, which URDF puts on the joint frame.
+    Joint,
+}
+
+impl FrameKind {
+    /// "operational", "link" or "joint".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Operational => "operational",
+            Self::Link => "link",
+            Self::Joint => "joint",
+        }
+    }
+}
+
+/// A frame fixed to a body (a grip point, a joint centre, a URDF link or joint, …).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
-    /// Unique frame name.
+    /// Frame name, unique among the frames of its kind.
     pub name: String,
     /// The body it is fixed to.
     pub body: BodyId,
     /// Its placement in the body frame.
     pub body_from_frame: SpatialTransform,
+    /// What it stands for.
+    #[serde(default)]
+    pub kind: FrameKind,
 }
 
 /// An immutable kinematic tree with inertias, limits and named frames.
@@ -164,7 +192,8 @@ pub struct Model {
     level_order: Vec<usize>,
     body_names: HashMap<String, usize>,
     joint_names: HashMap<String, usize>,
-    frame_names: HashMap<String, usize>,
+    /// The frames of each name, in frame order (at most one per kind).
+    frame_names: HashMap<String, Vec<usize>>,
 }
 
 impl Model {
@@ -250,9 +279,32 @@ impl Model {
     pub fn joint_body(&self, joint_name: &str) -> Result<BodyId, ModelError> {
         self.joint_names.get(joint_name).map(|&i| BodyId(i)).ok_or_else(|| ModelError::UnknownName { kind: "joint", name: joint_name.into() })
     }
-    /// Looks up a frame by name.
+    /// Looks up a frame by name. Where an operational frame shares its name with a link or joint
+    /// frame, the name means the operational frame (the one the model's author named, as in the
+    /// model before a URDF round trip added link frames); a link and a joint of one name, and no
+    /// operational frame, are ambiguous: an error naming both; [`Self::frame_id_of`] picks one.
     pub fn frame_id(&self, name: &str) -> Result<FrameId, ModelError> {
-        self.frame_names.get(name).map(|&i| FrameId(i)).ok_or_else(|| ModelError::UnknownName { kind: "frame", name: name.into() })
+        let unknown = || ModelError::UnknownName { kind: "frame", name: name.into() };
+        let ids = self.frame_names.get(name).ok_or_else(unknown)?;
+        match ids.as_slice() {
+            [] => Err(unknown()),
+            [i] => Ok(FrameId(*i)),
+            _ => match ids.iter().find(|&&i| self.frames[i].kind == FrameKind::Operational) {
+                Some(&i) => Ok(FrameId(i)),
+                None => {
+                    let kinds: Vec<&str> = ids.iter().map(|&i| self.frames[i].kind.as_str()).collect();
+                    Err(ModelError::Invalid {
+                        what: format!("frame '{name}'"),
+                        why: format!("names a {} frame; look it up with its kind", kinds.join(" and a ")),
+                    })
+                }
+            },
+        }
+    }
+    /// Looks up the frame of a kind by name (a URDF link's or joint's frame where both share a name).
+    pub fn frame_id_of(&self, name: &str, kind: FrameKind) -> Result<FrameId, ModelError> {
+        let found = self.frame_names.get(name).and_then(|ids| ids.iter().find(|&&i| self.frames[i].kind == kind));
+        found.map(|&i| FrameId(i)).ok_or_else(|| ModelError::UnknownName { kind: kind_name(kind), name: name.into() })
     }
     /// Lower and upper position limits as vectors.
     pub fn position_limits(&self) -> (crate::math::DVec, crate::math::DVec) {
@@ -329,6 +381,15 @@ impl Model {
     }
 }
 
+/// The name of a frame kind in an error ("frame", "link frame", "joint frame").
+fn kind_name(kind: FrameKind) -> &'static str {
+    match kind {
+        FrameKind::Operational => "frame",
+        FrameKind::Link => "link frame",
+        FrameKind::Joint => "joint frame",
+    }
+}
+
 /// Builds a [`Model`] body by body; `build` validates it.
 #[derive(Clone, Debug, Default)]
 pub struct ModelBuilder {
@@ -355,10 +416,20 @@ impl ModelBuilder {
     }
     /// Adds an operational frame fixed to `body`.
     pub fn add_frame(&mut self, name: impl Into<String>, body: BodyId, body_from_frame: SpatialTransform) -> Result<FrameId, ModelError> {
+        self.add_frame_of_kind(name, FrameKind::Operational, body, body_from_frame)
+    }
+    /// Adds a frame of `kind` fixed to `body` (names are unique within a kind).
+    pub fn add_frame_of_kind(
+        &mut self,
+        name: impl Into<String>,
+        kind: FrameKind,
+        body: BodyId,
+        body_from_frame: SpatialTransform,
+    ) -> Result<FrameId, ModelError> {
         if body.0 >= self.bodies.len() {
             return Err(ModelError::IndexOutOfRange { kind: "body", index: body.0, len: self.bodies.len() });
         }
-        self.frames.push(Frame { name: name.into(), body, body_from_frame });
+        self.frames.push(Frame { name: name.into(), body, body_from_frame, kind });
         Ok(FrameId(self.frames.len() - 1))
     }
     /// Looks up a body added so far.
@@ -448,14 +519,16 @@ impl ModelBuilder {
             };
             b.massless = b.inertia.is_massless();
         }
-        let mut frame_names = HashMap::new();
+        let mut frame_names: HashMap<String, Vec<usize>> = HashMap::new();
         for (i, f) in frames.iter().enumerate() {
             if !f.body_from_frame.is_finite() {
                 return Err(ModelError::Invalid { what: format!("frame '{}' placement", f.name), why: "non-finite".into() });
             }
-            if frame_names.insert(f.name.clone(), i).is_some() {
-                return Err(ModelError::DuplicateName { kind: "frame", name: f.name.clone() });
+            let same = frame_names.entry(f.name.clone()).or_default();
+            if same.iter().any(|&k| frames[k].kind == f.kind) {
+                return Err(ModelError::DuplicateName { kind: kind_name(f.kind), name: f.name.clone() });
             }
+            same.push(i);
         }
         let mut children_ids = vec![Vec::new(); n];
         for (i, b) in bodies.iter().enumerate() {

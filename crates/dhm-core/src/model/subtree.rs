@@ -45,7 +45,7 @@ impl Model {
         }
         for f in self.frames() {
             if let Some(id) = map[f.body.0] {
-                b.add_frame(f.name.clone(), id, f.body_from_frame)?;
+                b.add_frame_of_kind(f.name.clone(), f.kind, id, f.body_from_frame)?;
             }
         }
         let model = b.build()?;
