@@ -22,10 +22,11 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 # mcap and mcap-protobuf-support: the independent MCAP reader and decoder; rerun-sdk: the Rerun
 # converter and its check; maturin builds the module; pin (Pinocchio) is the independent
-# reference of the algorithm tests; dask/distributed, pandas and mypy serve the Python tests of
-# their features.
+# reference of the algorithm tests, and example-robot-data ships the third-party URDFs they read
+# (UR5, Talos, G1, Solo 12, Panda, an ISB human); dask/distributed, pandas and mypy serve the
+# Python tests of their features.
 "$venv/bin/pip" install --quiet --disable-pip-version-check "mcap==1.6.0" "mcap-protobuf-support==0.6.0" "rerun-sdk==0.46.1" \
-    "maturin>=1.9,<2" "numpy>=2.0,<3" "pytest>=8" "pandas>=2" "dask[distributed]>=2024.1" "pin>=3" "mypy>=1.10"
+    "maturin>=1.9,<2" "numpy>=2.0,<3" "pytest>=8" "pandas>=2" "dask[distributed]>=2024.1" "pin>=3" "example-robot-data==6.0.0" "mypy>=1.10"
 logs=(target/test-out/pilot_gust/*.mcap)
 if [ ! -e "${logs[0]}" ]; then
     echo "test-all: no MCAP logs under target/test-out/pilot_gust (tests/pilot_gust.rs writes them)" >&2

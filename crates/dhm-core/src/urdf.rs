@@ -19,14 +19,17 @@
 //! of every joint, import makes a [`FrameKind::Link`] frame named after every link that is a
 //! body, at identity in that body, and a [`FrameKind::Joint`] frame named after every joint, at
 //! identity in its child link's body (URDF puts a child link's frame on its joint's frame, so the
-//! two coincide at every q). A link on a fixed joint is a body of its own here (not merged into
-//! its parent as in Pinocchio), so its frame is its own placement. The one link that is no frame
-//! is a massless root link: it is the base, whose pose is [`BaseMotion::world_from_base`](crate::BaseMotion).
+//! two coincide at every q). The fixed joint `base_to_<link>` of a root link with mass is a joint
+//! frame too, so that an export and re-import keeps every frame. A link on a fixed joint is a
+//! body of its own here (not merged into its parent as in Pinocchio), so its frame is at its own
+//! placement. The one link that is no frame is a massless root link: it is the base, whose pose
+//! is [`BaseMotion::world_from_base`](crate::BaseMotion).
+//!
 //! The `<dhm:frame>` frames come first, in file order, so a model's operational frames keep their
 //! indices through a round trip; then per body, in the order of the bodies, its link frame and its
 //! joint frame. A name is unique within a kind: a link and a joint may share one, and so may an
-//! operational frame and a link (the built-in human's `head`): [`Model::frame_id`] resolves such a
-//! name to the operational frame, refuses a link and a joint of one name naming both, and
+//! operational frame and a link (the built-in human's `head`). [`Model::frame_id`] resolves such
+//! a name to the operational frame and refuses a link and a joint of one name, naming both;
 //! [`Model::frame_id_of`] looks a name up within one kind. Export writes the operational frames
 //! only (the others are the links and joints themselves).
 //!
@@ -437,10 +440,10 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
     }
     for &i in &body_order {
         let Some(body) = body_of[i] else { continue };
-        b.add_frame_of_kind(links[i].0.clone(), FrameKind::Link, body, SpatialTransform::identity())?;
-        if let Some(pj) = &parent_joint[i] {
-            b.add_frame_of_kind(pj.name.clone(), FrameKind::Joint, body, SpatialTransform::identity())?;
-        }
+        let link = &links[i].0;
+        let joint = parent_joint[i].as_ref().map_or_else(|| format!("base_to_{link}"), |pj| pj.name.clone());
+        b.add_frame_of_kind(link.clone(), FrameKind::Link, body, SpatialTransform::identity())?;
+        b.add_frame_of_kind(joint, FrameKind::Joint, body, SpatialTransform::identity())?;
     }
     let model = b.build()?;
     if let Err(e) = model.check_dynamics() {

@@ -249,12 +249,17 @@ fn every_link_but_a_massless_root_and_every_joint_is_a_named_frame() {
     }
     let e = m.frame_id("world").expect_err("the massless root is the base");
     assert!(e.to_string().contains("unknown frame 'world'"), "{e}");
-    // A root link with mass is a body on an invented fixed joint: a link frame, no joint frame.
+    // A root link with mass is a body on a fixed joint of the import's: a link and a joint frame.
     let xml =
         CHAIN.replace("<link name=\"world\"/>", "<link name=\"world\"><inertial><mass value=\"9\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\"/></inertial></link>");
     let m = from_urdf_str(&xml).expect("import").model;
     assert_eq!(m.frame(m.frame_id("world").expect("a body now")).kind, FrameKind::Link);
-    assert!(m.frame_id("base_to_world").is_err());
+    let f = m.frame(m.frame_id("base_to_world").expect("its joint"));
+    assert_eq!((f.kind, m.body(f.body).name.as_str()), (FrameKind::Joint, "world"));
+    // Exported, the root link is `base` and `world` a link on the joint `base_to_world`: the same frames.
+    let again = from_urdf_str(&to_urdf(&m)).expect("re-import").model;
+    let frames = |m: &Model| m.frames().iter().map(|f| (f.name.clone(), f.kind, m.body(f.body).name.clone())).collect::<Vec<_>>();
+    assert_eq!(frames(&m), frames(&again));
 }
 
 #[test]
@@ -285,12 +290,7 @@ fn a_frames_pose_is_its_parent_bodys_pose_times_its_placement() {
                 _ => Mat3::identity(),
             };
             let want = parent * j.parent_from_joint * dhm_core::spatial::SpatialTransform::new(motion, Vec3::zeros());
-            let id = m.frame_id_of(&j.name, FrameKind::Joint);
-            // The root body's joint is the import's own (the root link has mass): no joint frame.
-            let Ok(id) = id else {
-                assert!(b.parent.is_none() && j.name.starts_with("base_to_"), "{}", j.name);
-                continue;
-            };
+            let id = m.frame_id_of(&j.name, FrameKind::Joint).expect("joint frame");
             for (what, got) in [("joint", &d.world_from_frame[id.0]), ("link", &d.world_from_frame[m.frame_id_of(&b.name, FrameKind::Link).expect("link").0])] {
                 assert!((got.rotation - want.rotation).abs().max() < 1e-13, "seed {seed}: {what} frame of {} rotation", j.name);
                 assert!((got.translation - want.translation).norm() < 1e-13, "seed {seed}: {what} frame of {} position", j.name);

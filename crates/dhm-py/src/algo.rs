@@ -9,7 +9,7 @@ use dhm_core::algo::{self, ReferenceFrame};
 use dhm_core::anthropometry::{BodyData, HumanModel, Sex, Subject};
 use dhm_core::math::Vec3;
 use dhm_core::spatial::Force;
-use dhm_core::FrameId;
+use dhm_core::{FrameId, FrameKind};
 use numpy::{PyArray1, PyArray2};
 use pyo3::prelude::*;
 
@@ -140,14 +140,29 @@ impl Model {
     fn joint_names(&self) -> Vec<String> {
         self.inner.dof_names().map(str::to_string).collect()
     }
-    /// Frame names, in frame order.
+    /// Frame names, in frame order (a URDF link and joint may share one: see `frame_kinds`).
     #[getter]
     fn frame_names(&self) -> Vec<String> {
         self.inner.frames().iter().map(|f| f.name.clone()).collect()
     }
-    /// The index of a frame.
-    fn frame_id(&self, name: &str) -> PyResult<usize> {
-        Ok(self.inner.frame_id(name).py()?.0)
+    /// What each frame stands for, in frame order: `"operational"`, `"link"` or `"joint"`.
+    #[getter]
+    fn frame_kinds(&self) -> Vec<&'static str> {
+        self.inner.frames().iter().map(|f| f.kind.as_str()).collect()
+    }
+    /// The index of a frame; `kind` (`"operational"`, `"link"`, `"joint"`) picks among frames of
+    /// one name. Without it an operational frame takes its name, and a link and a joint of one
+    /// name are refused.
+    #[pyo3(signature = (name, kind=None))]
+    fn frame_id(&self, name: &str, kind: Option<&str>) -> PyResult<usize> {
+        let id = match kind {
+            None => self.inner.frame_id(name),
+            Some("operational") => self.inner.frame_id_of(name, FrameKind::Operational),
+            Some("link") => self.inner.frame_id_of(name, FrameKind::Link),
+            Some("joint") => self.inner.frame_id_of(name, FrameKind::Joint),
+            Some(k) => return Err(error(Kind::Data, format!("kind: expected 'operational', 'link' or 'joint', got '{k}'"))),
+        };
+        Ok(id.py()?.0)
     }
     /// The index of a body.
     fn body_id(&self, name: &str) -> PyResult<usize> {
@@ -318,17 +333,59 @@ fn frame_jacobian<'py>(
     data.check(&model.inner)?;
     let m = &model.inner;
     let f = frame_of(m, frame)?;
-    let r = match reference {
-        "world" => ReferenceFrame::World,
-        "local" => ReferenceFrame::Local,
-        "local_world_aligned" => ReferenceFrame::LocalWorldAligned,
-        _ => return Err(error(Kind::Data, format!("reference: expected 'world', 'local' or 'local_world_aligned', got '{reference}'"))),
-    };
+    let r = reference_of(reference)?;
     let q = finite_vector("q", &array1_like("q", q)?, m.nv())?;
     algo::forward_kinematics(m, &mut data.inner, &base_or_rest(base), &q).py()?;
     let j = algo::frame_jacobian(m, &mut data.inner, f, r);
     let flat: Vec<f64> = (0..6).flat_map(|i| (0..m.nv()).map(move |k| (i, k))).map(|(i, k)| j[(i, k)]).collect();
     Ok(flat_matrix(py, flat, 6, m.nv()))
+}
+
+fn reference_of(reference: &str) -> PyResult<ReferenceFrame> {
+    match reference {
+        "world" => Ok(ReferenceFrame::World),
+        "local" => Ok(ReferenceFrame::Local),
+        "local_world_aligned" => Ok(ReferenceFrame::LocalWorldAligned),
+        _ => Err(error(Kind::Data, format!("reference: expected 'world', 'local' or 'local_world_aligned', got '{reference}'"))),
+    }
+}
+
+/// The twist `[ω; v]` of a frame at (q, v), the base's motion included: `"local"` (frame axes,
+/// about the frame origin), `"local_world_aligned"` (world axes, about the frame origin; the
+/// default, `frame_jacobian(...) @ v` on a base at rest) or `"world"` (world axes, about the
+/// world origin) [rad/s, m/s].
+#[pyfunction]
+#[pyo3(signature = (model, data, q, v, frame, reference="local_world_aligned", base=None))]
+#[allow(clippy::too_many_arguments)]
+fn frame_velocity<'py>(
+    py: Python<'py>,
+    model: &Model,
+    mut data: PyRefMut<'_, Data>,
+    q: &Bound<'_, PyAny>,
+    v: &Bound<'_, PyAny>,
+    frame: &Bound<'_, PyAny>,
+    reference: &str,
+    base: Option<&BaseMotion>,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    data.check(&model.inner)?;
+    let m = &model.inner;
+    let f = frame_of(m, frame)?;
+    let r = reference_of(reference)?;
+    let (q, v) = (finite_vector("q", &array1_like("q", q)?, m.nv())?, finite_vector("v", &array1_like("v", v)?, m.nv())?);
+    algo::forward_kinematics_vel(m, &mut data.inner, &base_or_rest(base), &q, &v).py()?;
+    algo::update_frame_placements(m, &mut data.inner);
+    let local = algo::frame_velocity(m, &data.inner, f);
+    let x = &data.inner.world_from_frame[f.0];
+    let (w, lin) = match r {
+        ReferenceFrame::Local => (local.angular, local.linear),
+        ReferenceFrame::LocalWorldAligned => (x.rotation * local.angular, x.rotation * local.linear),
+        // The velocity of the body point at the world origin: v + ω × (0 − p).
+        ReferenceFrame::World => {
+            let w = x.rotation * local.angular;
+            (w, x.rotation * local.linear + x.translation.cross(&w))
+        }
+    };
+    Ok(array1(py, &[w.x, w.y, w.z, lin.x, lin.y, lin.z]))
 }
 
 /// Inverse dynamics: τ such that (q, v) accelerates at `a` [N·m].
@@ -465,6 +522,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(forward_kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(frame_pose, m)?)?;
     m.add_function(wrap_pyfunction!(frame_jacobian, m)?)?;
+    m.add_function(wrap_pyfunction!(frame_velocity, m)?)?;
     m.add_function(wrap_pyfunction!(rnea, m)?)?;
     m.add_function(wrap_pyfunction!(aba, m)?)?;
     m.add_function(wrap_pyfunction!(crba, m)?)?;

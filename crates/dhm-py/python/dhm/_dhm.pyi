@@ -23,6 +23,7 @@ __all__ += [
     "forward_kinematics",
     "frame_pose",
     "frame_jacobian",
+    "frame_velocity",
     "rnea",
     "aba",
     "crba",
@@ -75,8 +76,12 @@ class Model:
         """Joint (DOF) names, in q order."""
     @property
     def frame_names(self) -> list[str]:
-        """Frame names, in frame order."""
-    def frame_id(self, name: str) -> int: ...
+        """Frame names, in frame order (a URDF link and joint may share one: see `frame_kinds`)."""
+    @property
+    def frame_kinds(self) -> list[Literal["operational", "link", "joint"]]:
+        """What each frame stands for, in frame order."""
+    def frame_id(self, name: str, kind: Literal["operational", "link", "joint"] | None = None) -> int:
+        """The index of a frame; `kind` picks among frames of one name (a link and a joint)."""
     def body_id(self, name: str) -> int: ...
     @property
     def total_mass(self) -> float:
@@ -143,6 +148,17 @@ def frame_jacobian(
     base: BaseMotion | None = None,
 ) -> NDArray[np.float64]:
     """The 6×nv Jacobian of a frame at q, rows `[angular; linear]`."""
+
+def frame_velocity(
+    model: Model,
+    data: Data,
+    q: ArrayLike,
+    v: ArrayLike,
+    frame: int | str,
+    reference: Literal["world", "local", "local_world_aligned"] = "local_world_aligned",
+    base: BaseMotion | None = None,
+) -> NDArray[np.float64]:
+    """The twist `[ω; v]` of a frame at (q, v), the base's motion included, shape (6,)."""
 
 def rnea(
     model: Model,
