@@ -43,8 +43,7 @@ use crate::error::{check_finite, AircraftError};
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-/// Minimum airspeed accepted by the aerodynamic model (m/s).
-pub const MIN_AIRSPEED_MPS: f64 = 1.0;
+pub use crate::airframe::MIN_AIRSPEED_MPS;
 
 /// Pilot (or autopilot) inputs.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]

@@ -34,57 +34,10 @@ use crate::airframe::Airframe;
 use crate::atmosphere::{Atmosphere, G0};
 use crate::error::{check_finite, AircraftError};
 use crate::propulsion::propulsion_loads;
+pub use crate::state::AircraftState;
 use crate::wind::Wind;
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-
-/// The integrated state of the aircraft.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct AircraftState {
-    /// Simulation time (s).
-    pub time_s: f64,
-    /// Position of the cg in NED (m); altitude = −z.
-    pub position_ned: Vector3<f64>,
-    /// Attitude, body→NED unit quaternion (stored `[x, y, z, w]`).
-    pub attitude: UnitQuaternion<f64>,
-    /// Inertial velocity of the cg in body axes (u, v, w), m/s.
-    pub velocity_body: Vector3<f64>,
-    /// Angular velocity in body axes (p, q, r), rad/s.
-    pub omega_body: Vector3<f64>,
-}
-
-impl AircraftState {
-    /// A state from Euler angles (φ, θ, ψ) in rad.
-    pub fn from_euler(time_s: f64, position_ned: Vector3<f64>, euler: [f64; 3], velocity_body: Vector3<f64>, omega_body: Vector3<f64>) -> Self {
-        Self { time_s, position_ned, attitude: UnitQuaternion::from_euler_angles(euler[0], euler[1], euler[2]), velocity_body, omega_body }
-    }
-
-    /// Euler angles `[φ, θ, ψ]` (rad): roll, pitch, yaw (ZYX).
-    pub fn euler(&self) -> [f64; 3] {
-        let (r, p, y) = self.attitude.euler_angles();
-        [r, p, y]
-    }
-
-    /// Altitude above the datum (m) = −z_NED.
-    pub fn altitude_m(&self) -> f64 {
-        -self.position_ned.z
-    }
-
-    /// Inertial velocity in NED (m/s).
-    pub fn velocity_ned(&self) -> Vector3<f64> {
-        self.attitude * self.velocity_body
-    }
-
-    /// Error naming the first non-finite component.
-    pub fn check(&self) -> Result<(), AircraftError> {
-        check_finite("time_s", &[self.time_s])?;
-        check_finite("position_ned", self.position_ned.as_slice())?;
-        check_finite("attitude", self.attitude.coords.as_slice())?;
-        check_finite("velocity_body", self.velocity_body.as_slice())?;
-        check_finite("omega_body", self.omega_body.as_slice())?;
-        Ok(())
-    }
-}
 
 /// Time derivative of an [`AircraftState`], with the air data it was computed from.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -245,7 +198,7 @@ impl Aircraft {
             let (ua, wa) = (air.v_air_body.x, air.v_air_body.z);
             let den = ua * ua + wa * wa - ua * f.z + wa * f.x;
             if den.abs() < 1e-9 {
-                return Err(AircraftError::AirspeedTooLow { airspeed_mps: (ua * ua + wa * wa).sqrt(), min_mps: crate::aero::MIN_AIRSPEED_MPS });
+                return Err(AircraftError::AirspeedTooLow { airspeed_mps: (ua * ua + wa * wa).sqrt(), min_mps: crate::airframe::MIN_AIRSPEED_MPS });
             }
             alpha_dot = (ua * b.z - wa * b.x) / den;
             force += loads.force_per_alpha_dot * alpha_dot;

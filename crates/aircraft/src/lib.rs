@@ -36,14 +36,16 @@ pub mod eom;
 pub mod error;
 pub mod linear;
 pub mod propulsion;
+pub mod state;
 pub mod trim;
 pub mod wind;
 
 pub use aero::{AirData, Controls, HingeMoments};
 pub use airframe::{Airframe, ControlLimits, Limits, Propulsion, PropulsionModel};
 pub use atmosphere::{AirState, Atmosphere};
-pub use eom::{Aircraft, AircraftState, AlphaDotModel, ModelOptions, SeatMotion, StateDerivative};
+pub use eom::{Aircraft, AlphaDotModel, ModelOptions, SeatMotion, StateDerivative};
 pub use error::AircraftError;
 pub use linear::{modes, InputMatrix, Mode, ModeKind, StateMatrix};
+pub use state::AircraftState;
 pub use trim::Trim;
 pub use wind::{DrydenParams, DrydenTurbulence, GustFrame, OneMinusCosineGust, TurbulenceSeverity, Wind};

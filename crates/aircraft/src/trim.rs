@@ -89,7 +89,7 @@ impl Aircraft {
     /// `airspeed_mps` (m/s), in still air (module doc).
     pub fn trim_level(&self, altitude_m: f64, airspeed_mps: f64) -> Result<Trim, AircraftError> {
         let no_trim = |reason: String| AircraftError::NoTrim { altitude_m, airspeed_mps, reason };
-        if !altitude_m.is_finite() || !airspeed_mps.is_finite() || airspeed_mps <= crate::aero::MIN_AIRSPEED_MPS {
+        if !altitude_m.is_finite() || !airspeed_mps.is_finite() || airspeed_mps <= crate::airframe::MIN_AIRSPEED_MPS {
             return Err(no_trim("altitude and airspeed must be finite, airspeed above 1 m/s".into()));
         }
         let air = self.atmosphere.at(altitude_m)?;

@@ -30,8 +30,8 @@
 //! [`Wind::advance`] call (the turbulence is held within an RK4 step). Random numbers come from
 //! a seeded ChaCha8 generator, so a run is reproducible.
 
-use crate::eom::AircraftState;
 use crate::error::AircraftError;
+use crate::state::AircraftState;
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::Rng;
 use rand::SeedableRng;

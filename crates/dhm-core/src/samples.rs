@@ -1,5 +1,6 @@
-//! Sample models for tests and benchmarks: random trees and a 7-DOF arm with the human's joint
-//! conventions (see [`crate::anthropometry`]).
+//! Sample models for tests and benchmarks: random trees (of revolute joints, or of revolute and
+//! prismatic ones) and a 7-DOF arm with the human's joint conventions (see
+//! [`crate::anthropometry`]).
 // Fixed models built from constants (the random trees are physical by construction): an `expect`
 // here fails only for a broken build, never for user data.
 #![allow(clippy::expect_used)]
@@ -13,8 +14,19 @@ use rand::{Rng, SeedableRng};
 /// probability 1/n), joints are revolute about random axes (one in five fixed), placements and
 /// inertias random but physical. A frame `tip_k` is attached to every body k.
 pub fn random_tree(n: usize, seed: u64) -> Model {
+    random_tree_of(n, seed, false)
+}
+
+/// [`random_tree`] with one joint in three (of those with a DOF) prismatic along its random axis,
+/// position limits ±0.3 m.
+pub fn random_mixed_tree(n: usize, seed: u64) -> Model {
+    random_tree_of(n, seed, true)
+}
+
+fn random_tree_of(n: usize, seed: u64, prismatic: bool) -> Model {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut b = ModelBuilder::new(format!("random_tree_{n}_{seed}"));
+    let name = if prismatic { "random_mixed_tree" } else { "random_tree" };
+    let mut b = ModelBuilder::new(format!("{name}_{n}_{seed}"));
     for k in 0..n {
         let parent = if k == 0 || rng.random_range(0..n) == 0 { None } else { Some(BodyId(rng.random_range(0..k))) };
         let axis = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)) + Vec3::new(0.0, 0.0, 0.1);
@@ -25,6 +37,8 @@ pub fn random_tree(n: usize, seed: u64) -> Model {
         );
         let joint = if k > 0 && rng.random_range(0..5) == 0 {
             Joint::fixed(format!("joint_{k}"), placement)
+        } else if prismatic && rng.random_range(0..3) == 0 {
+            Joint::prismatic(format!("joint_{k}"), placement, axis).with_position_limits(-0.3, 0.3).with_torque_limits(-200.0, 200.0)
         } else {
             Joint::revolute(format!("joint_{k}"), placement, axis).with_position_limits(-2.0, 2.0).with_torque_limits(-50.0, 60.0)
         };

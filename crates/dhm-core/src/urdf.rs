@@ -1,4 +1,5 @@
-//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous and fixed joints.
+//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous, prismatic and
+//! fixed joints.
 //!
 //! # Mapping
 //!
@@ -6,6 +7,7 @@
 //! | --- | --- |
 //! | `<link>` | a [`Body`](crate::Body); `<inertial>` → mass, CoM (`origin xyz`) and the rotational inertia about the CoM, rotated into the link frame by `origin rpy` (`I = R I' Rᵀ`) |
 //! | `<joint type="revolute|continuous">` | a revolute joint: `origin` → `parent_from_joint`, `axis` (default `1 0 0`) in the joint frame; continuous = no position limits |
+//! | `<joint type="prismatic">` | a prismatic joint: `origin` → `parent_from_joint`, `axis` (default `1 0 0`) in the joint frame, `<limit>` in m and N |
 //! | `<joint type="fixed">` | a fixed joint |
 //! | `<limit lower upper effort velocity>` | `q_min`, `q_max`, torque limits `[−effort, effort]`, speed limit; a missing attribute is unlimited |
 //! | `<dhm:limits q_min q_max tau_min tau_max velocity>` (extension, namespace [`DHM_NS`]) | the exact limits, asymmetric torque limits included; they take precedence over `<limit>` |
@@ -19,7 +21,8 @@
 //! Export: a massless root link `base` (renamed `base_` … if a body has that name) carries every
 //! root body; massless bodies (the intermediate bodies of multi-axis joints) are written
 //! without `<inertial>`, which URDF defines as zero mass and inertia. Revolute joints with both
-//! position limits finite are `revolute`, the others `continuous`. `<limit effort>` is
+//! position limits finite are `revolute`, the others `continuous`; prismatic joints `prismatic`
+//! (with `lower`/`upper` when finite). `<limit effort>` is
 //! `max(|tau_min|, tau_max)`, and `<limit velocity>` the speed limit (`0` if unlimited, the
 //! URDF habit); the exact, asymmetric limits go in `<dhm:limits>`. Numbers are written with
 //! Rust's shortest round-trip formatting, so a round trip is exact up to the rpy conversion
@@ -30,7 +33,8 @@
 //! `<calibration>`, `<safety_controller>`, `<transmission>`, `<gazebo>` and unknown elements,
 //! links with more than one parent joint (closed loops: the extra joints are dropped), links
 //! not reachable from a root, and several root links (all attached to the base). Joint types
-//! other than revolute, continuous and fixed are an error ([`UrdfError::Unsupported`]).
+//! other than revolute, continuous, prismatic and fixed (`floating`, `planar`) are an error
+//! naming the joint and its line ([`UrdfError::Unsupported`]).
 
 use crate::error::ModelError;
 use crate::math::{Mat3, Real, Vec3};
@@ -61,7 +65,7 @@ pub enum UrdfError {
         why: String,
     },
     /// A joint type the model cannot represent.
-    #[error("URDF: joint '{joint}' (line {line}): type '{joint_type}' is unsupported (only revolute, continuous and fixed)")]
+    #[error("URDF: joint '{joint}' (line {line}): type '{joint_type}' is unsupported (only revolute, continuous, prismatic and fixed)")]
     Unsupported {
         /// Joint name.
         joint: String,
@@ -175,6 +179,7 @@ pub fn to_urdf(model: &Model) -> String {
         let parent = b.parent.map_or(base.as_str(), |p| model.body(p).name.as_str());
         let (ty, axis) = match &j.kind {
             JointKind::Revolute { axis } => (if j.limits.q_min.is_finite() && j.limits.q_max.is_finite() { "revolute" } else { "continuous" }, Some(axis)),
+            JointKind::Prismatic { axis } => ("prismatic", Some(axis)),
             JointKind::Fixed => ("fixed", None),
         };
         let _ = writeln!(s, "  <joint name=\"{}\" type=\"{ty}\">", e(&j.name));
@@ -184,7 +189,8 @@ pub fn to_urdf(model: &Model) -> String {
             let _ = writeln!(s, "    <axis xyz=\"{}\"/>", vec3(axis));
             let effort = l.tau_min.abs().max(l.tau_max);
             let velocity = if l.velocity.is_finite() { l.velocity } else { 0.0 };
-            let pos = if ty == "revolute" { format!("lower=\"{}\" upper=\"{}\" ", num(l.q_min), num(l.q_max)) } else { String::new() };
+            let bounded = ty == "revolute" || (ty == "prismatic" && l.q_min.is_finite() && l.q_max.is_finite());
+            let pos = if bounded { format!("lower=\"{}\" upper=\"{}\" ", num(l.q_min), num(l.q_max)) } else { String::new() };
             let _ = writeln!(s, "    <limit {pos}effort=\"{}\" velocity=\"{}\"/>", num(effort), num(velocity));
             let _ = writeln!(
                 s,
@@ -320,7 +326,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
     for n in joints {
         let jn = n.attribute("name").ok_or_else(|| cx.malformed("<joint>", n, "missing attribute 'name'"))?.to_string();
         let ty = n.attribute("type").ok_or_else(|| cx.malformed(format!("joint '{jn}'"), n, "missing attribute 'type'"))?;
-        if !matches!(ty, "revolute" | "continuous" | "fixed") {
+        if !matches!(ty, "revolute" | "continuous" | "prismatic" | "fixed") {
             return Err(UrdfError::Unsupported { joint: jn, joint_type: ty.into(), line: cx.line(n) });
         }
         let link_of = |tag: &str| -> Result<String, UrdfError> {
@@ -453,7 +459,7 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
     let mut l = JointLimits::default();
     if let Some(lim) = n.children().find(|c| c.has_tag_name("limit")) {
         let w = format!("{what} <limit>");
-        if ty == "revolute" {
+        if ty == "revolute" || ty == "prismatic" {
             l.q_min = cx.attr_num(&w, lim, "lower")?.unwrap_or(0.0);
             l.q_max = cx.attr_num(&w, lim, "upper")?.unwrap_or(0.0);
         }
@@ -468,8 +474,8 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
                 l.velocity = v;
             }
         }
-    } else if ty == "revolute" {
-        return Err(cx.malformed(&what, n, "a revolute joint needs <limit> (URDF spec)"));
+    } else if ty == "revolute" || ty == "prismatic" {
+        return Err(cx.malformed(&what, n, format!("a {ty} joint needs <limit> (URDF spec)")));
     }
     if let Some(d) = n.children().find(|c| c.tag_name().namespace() == Some(DHM_NS) && c.tag_name().name() == "limits") {
         let w = format!("{what} <dhm:limits>");
@@ -481,5 +487,6 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
             }
         }
     }
-    Ok(Joint { name: pj.name.clone(), kind: JointKind::Revolute { axis }, parent_from_joint: placement, limits: l })
+    let kind = if ty == "prismatic" { JointKind::Prismatic { axis } } else { JointKind::Revolute { axis } };
+    Ok(Joint { name: pj.name.clone(), kind, parent_from_joint: placement, limits: l })
 }

@@ -1,4 +1,5 @@
-//! Physics tests of the rigid-body algorithms on random trees and the 7-DOF arm:
+//! Physics tests of the rigid-body algorithms on random trees (of revolute joints, and of revolute
+//! and prismatic ones) and the 7-DOF arm:
 //! identities (ABA∘RNEA, M q̈ + b = RNEA), a mass matrix and Coriolis terms that share no code
 //! with the recursive algorithms (Σ Jᵢᵀ Mᵢ Jᵢ and Christoffel symbols), gravity from the potential
 //! energy, energy conservation, and the moving base.
@@ -32,6 +33,9 @@ fn human() -> Model {
 }
 fn models() -> Vec<Model> {
     let mut v: Vec<Model> = (0..6).map(|s| samples::random_tree(3 + 5 * s as usize, s)).collect();
+    v.extend((0..4).map(|s| samples::random_mixed_tree(3 + 5 * s as usize, 100 + s)));
+    let prismatic = v.iter().flat_map(|m| m.bodies()).filter(|b| matches!(b.joint.kind, JointKind::Prismatic { .. })).count();
+    assert!(prismatic >= 5, "the mixed trees have {prismatic} prismatic joints");
     v.push(samples::arm7());
     v.push(human());
     v
@@ -109,11 +113,11 @@ fn composite_inertias_give_rnea_with_every_joint_at_rest() {
                 let (v, a) = (base_from_body.inv_act_motion(&base.velocity), base_from_body.inv_act_motion(&base.acceleration));
                 let ic = &data_c.composite[i];
                 let f = ic.mul_motion(&a) + v.cross_force(&ic.mul_motion(&v));
-                let axis = match model.dof_joint(d).kind {
-                    JointKind::Revolute { axis } => axis,
-                    JointKind::Fixed => unreachable!("a DOF's joint is revolute"),
+                let t = match model.dof_joint(d).kind {
+                    JointKind::Revolute { axis } => axis.dot(&f.angular),
+                    JointKind::Prismatic { axis } => axis.dot(&f.linear),
+                    JointKind::Fixed => unreachable!("a DOF's joint moves"),
                 };
-                let t = axis.dot(&f.angular);
                 assert!((t - tau[d]).abs() < 1e-9 * (1.0 + tau.amax()), "{} dof {d}: {t} vs RNEA {}", model.name, tau[d]);
             }
             algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
@@ -161,9 +165,15 @@ fn body_jacobian(model: &Model, world_from_body: &[SpatialTransform], i: usize) 
     let mut b = Some(BodyId(i));
     while let Some(id) = b {
         let body = model.body(id);
-        if let (Some(d), JointKind::Revolute { axis }) = (body.dof, &body.joint.kind) {
-            let w = world_from_body[id.0].rotation * axis;
-            let lin = w.cross(&(xi.translation - world_from_body[id.0].translation));
+        let column = match (body.dof, &body.joint.kind) {
+            (Some(d), JointKind::Revolute { axis }) => {
+                let w = world_from_body[id.0].rotation * axis;
+                Some((d, w, w.cross(&(xi.translation - world_from_body[id.0].translation))))
+            }
+            (Some(d), JointKind::Prismatic { axis }) => Some((d, Vec3::zeros(), world_from_body[id.0].rotation * axis)),
+            _ => None,
+        };
+        if let Some((d, w, lin)) = column {
             let (wb, lb) = (xi.rotation.transpose() * w, xi.rotation.transpose() * lin);
             for r in 0..3 {
                 j[(r, d)] = wb[r];
@@ -203,7 +213,7 @@ fn mass_matrix_equals_sum_of_body_jacobian_products() {
 #[test]
 fn coriolis_from_christoffel_symbols_and_gravity_from_potential() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
-    for model in [samples::random_tree(6, 11), samples::arm7(), human()] {
+    for model in [samples::random_tree(6, 11), samples::random_mixed_tree(8, 11), samples::arm7(), human()] {
         let mut data = model.make_data();
         let n = model.nv();
         let q = rand_vec(&mut rng, n, 1.5);
@@ -296,15 +306,86 @@ fn frame_jacobians_match_finite_differences_in_all_reference_frames() {
 #[test]
 fn jacobian_times_velocity_is_the_frame_twist() {
     let mut rng = ChaCha8Rng::seed_from_u64(6);
-    let model = samples::arm7();
+    for model in [samples::arm7(), samples::random_mixed_tree(12, 6)] {
+        let mut data = model.make_data();
+        let n = model.nv();
+        let (q, v) = (rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 1.0));
+        let base = BaseMotion::fixed(G);
+        algo::forward_kinematics_vel(&model, &mut data, &base, &q, &v).unwrap();
+        for fi in 0..model.frames().len() {
+            let fid = dhm_core::FrameId(fi);
+            let twist = algo::frame_velocity(&model, &data, fid).to_vec6();
+            let jv = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::Local) * &v;
+            let err = (jv - twist).amax();
+            assert!(err < 1e-12, "{} frame {fi}: J q̇ {jv} vs twist {twist}", model.name);
+        }
+    }
+}
+
+#[test]
+fn mass_matrix_columns_are_rnea_of_unit_accelerations() {
+    // RNEA is affine in q̈ with slope M: column j of M is RNEA(q, q̇, e_j) − RNEA(q, q̇, 0), at any
+    // q̇, base motion and external wrenches.
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    for model in models() {
+        let mut data = model.make_data();
+        let n = model.nv();
+        let (q, v) = (rand_vec(&mut rng, n, 2.0), rand_vec(&mut rng, n, 2.0));
+        let base = rand_base(&mut rng);
+        let fext = rand_fext(&mut rng, &model);
+        let m = algo::crba(&model, &mut data, &q).unwrap().clone();
+        let b = algo::rnea(&model, &mut data, &base, &q, &v, &DVec::zeros(n), Some(&fext)).unwrap().clone();
+        for j in 0..n {
+            let col = algo::rnea(&model, &mut data, &base, &q, &v, &DVec::from_fn(n, |i, _| Real::from(u8::from(i == j))), Some(&fext)).unwrap() - &b;
+            let err = (&col - m.column(j)).amax();
+            assert!(err < 1e-10 * (1.0 + m.amax() + b.amax()), "{}: column {j} of M off RNEA's by {err:e}", model.name);
+        }
+    }
+}
+
+#[test]
+fn a_prismatic_joint_under_gravity_takes_the_weight_along_its_axis() {
+    // One body of mass m on a prismatic joint along the unit axis a (placement rotated and
+    // offset, CoM off the axis): the body only translates, along a_w = R a in the world, so
+    // τ = m (q̈ − g·a_w) at any q, q̇ (to hold it against gravity, −m g·a_w: m 9.81 a_w,z with
+    // g along −z), unactuated q̈ = g·a_w, M = m, V = −m g·p with p moving by a_w q, and the
+    // base carries the whole weight when the body is held still.
+    let (m, axis) = (2.5, Vec3::new(0.0, 0.6, 0.8));
+    let placement = SpatialTransform::new(nalgebra::Rotation3::new(Vec3::new(0.4, -0.3, 0.7)).into_inner(), Vec3::new(0.1, 0.2, 0.3));
+    let a_w = placement.rotation * axis;
+    let mut b = ModelBuilder::new("slider");
+    let inertia = Inertia::new(m, Vec3::new(0.05, -0.02, 0.1), dhm_core::math::Mat3::from_diagonal(&Vec3::new(0.02, 0.03, 0.04)));
+    let body = b.add_body("carriage", None, Joint::prismatic("slide", placement, axis), inertia).unwrap();
+    b.add_frame("tool", body, SpatialTransform::from_translation(Vec3::new(0.0, 0.0, 0.2))).unwrap();
+    let model = b.build().unwrap();
     let mut data = model.make_data();
-    let (q, v) = (rand_vec(&mut rng, 7, 1.0), rand_vec(&mut rng, 7, 1.0));
     let base = BaseMotion::fixed(G);
-    algo::forward_kinematics_vel(&model, &mut data, &base, &q, &v).unwrap();
-    let fid = model.frame_id("r_grip").unwrap();
-    let twist = algo::frame_velocity(&model, &data, fid).to_vec6();
-    let jv = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::Local) * &v;
-    assert!((jv - twist).amax() < 1e-12);
+    let one = |x: Real| DVec::from_element(1, x);
+    let (q, v, a) = (one(0.4), one(-1.3), one(2.0));
+    let tau = algo::rnea(&model, &mut data, &base, &q, &v, &a, None).unwrap()[0];
+    assert!((tau - m * (2.0 - G.dot(&a_w))).abs() < 1e-12, "τ = {tau} N, expected {}", m * (2.0 - G.dot(&a_w)));
+    let hold = algo::rnea(&model, &mut data, &base, &q, &DVec::zeros(1), &DVec::zeros(1), None).unwrap()[0];
+    assert!((hold - m * 9.81 * a_w.z).abs() < 1e-12 && hold > 0.0, "holding force {hold} N");
+    let qdd = algo::aba(&model, &mut data, &base, &q, &v, &DVec::zeros(1), None).unwrap()[0];
+    assert!((qdd - G.dot(&a_w)).abs() < 1e-12, "free fall along the axis {qdd} m/s²");
+    algo::aba(&model, &mut data, &base, &q, &DVec::zeros(1), &one(hold), None).unwrap();
+    let support = algo::base_wrench(&model, &data);
+    assert!((support.linear + G * m).norm() < 1e-12, "the base carries the weight: {:?}", support.linear);
+    assert!((algo::crba(&model, &mut data, &q).unwrap()[(0, 0)] - m).abs() < 1e-12);
+    let nle = algo::nonlinear_effects(&model, &mut data, &base, &q, &v, None).unwrap()[0];
+    assert!((nle + m * G.dot(&a_w)).abs() < 1e-12, "b = {nle}");
+    let ke = algo::kinetic_energy(&model, &mut data, &base, &q, &v).unwrap();
+    assert!((ke - 0.5 * m * 1.3 * 1.3).abs() < 1e-12, "T = {ke} J");
+    let (c0, _) = algo::center_of_mass(&model, &mut data, &base, &DVec::zeros(1)).unwrap();
+    let (c1, _) = algo::center_of_mass(&model, &mut data, &base, &q).unwrap();
+    assert!((c1 - c0 - a_w * 0.4).norm() < 1e-15, "the CoM moves along the axis");
+    let (v0, v1) =
+        (algo::potential_energy(&model, &mut data, &base, &DVec::zeros(1), &G).unwrap(), algo::potential_energy(&model, &mut data, &base, &q, &G).unwrap());
+    assert!((v1 - v0 + m * G.dot(&a_w) * 0.4).abs() < 1e-12);
+    algo::forward_kinematics(&model, &mut data, &base, &q).unwrap();
+    let j = algo::frame_jacobian(&model, &mut data, model.frame_id("tool").unwrap(), ReferenceFrame::LocalWorldAligned);
+    let expected = [0.0, 0.0, 0.0, a_w.x, a_w.y, a_w.z];
+    assert!((0..6).all(|r| (j[(r, 0)] - expected[r]).abs() < 1e-15), "J = {j}");
 }
 
 fn rk4_unactuated(model: &Model, data: &mut dhm_core::Data, base: &BaseMotion, q: &mut DVec, v: &mut DVec, dt: Real) {
@@ -329,12 +410,18 @@ fn rk4_unactuated(model: &Model, data: &mut dhm_core::Data, base: &BaseMotion, q
 /// 0.56 s, 790 rad/s). There no fixed step is accurate, and after it the trajectory depends on
 /// round-off (a 1-ulp change of an inertia once blew a 5 s run up to 3e36 J). Each horizon ends
 /// well before the first such passage (the test checks that the step resolved the motion,
-/// max |q̇| dt < 0.1 rad; seen 0.015, 0.014, 0.062): there the trajectory, hence the energy
+/// max |q̇| dt < 0.1 rad; seen 0.015, 0.014, 0.062, 0.015): there the trajectory, hence the energy
 /// error, is a smooth function of the model and the start. The bounds are 35-50 times the errors
-/// seen (arm7 2.6e-10, human 1.9e-10, random tree 2.8e-7 of the scale); the random tree has
-/// light, stiffly coupled bodies and so faster dynamics than the arm.
-fn energy_cases() -> [(Model, Real, Real, Real); 3] {
-    [(samples::arm7(), 5.0, 5e-4, 1e-8), (human(), 0.4, 5e-4, 1e-8), (samples::random_tree(12, 3), 1.0, 5e-4, 1e-5)]
+/// seen (arm7 2.6e-10, human 1.9e-10, random tree 2.8e-7, the tree with prismatic joints 1.2e-12
+/// of the scale); the random tree has light, stiffly coupled bodies and so faster dynamics than
+/// the arm.
+fn energy_cases() -> [(Model, Real, Real, Real); 4] {
+    [
+        (samples::arm7(), 5.0, 5e-4, 1e-8),
+        (human(), 0.4, 5e-4, 1e-8),
+        (samples::random_tree(12, 3), 1.0, 5e-4, 1e-5),
+        (samples::random_mixed_tree(12, 3), 1.0, 5e-4, 5e-11),
+    ]
 }
 
 /// One unactuated RK4 run of the energy tests.

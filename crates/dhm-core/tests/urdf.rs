@@ -22,7 +22,7 @@ fn assert_same(a: &Model, b: &Model) {
         let (xa, xb) = (&ba.joint.parent_from_joint, &bb.joint.parent_from_joint);
         assert!((xa.rotation - xb.rotation).abs().max() < 1e-12 && (xa.translation - xb.translation).norm() < 1e-12, "{n} placement");
         match (&ba.joint.kind, &bb.joint.kind) {
-            (JointKind::Revolute { axis: aa }, JointKind::Revolute { axis: ab }) => {
+            (JointKind::Revolute { axis: aa }, JointKind::Revolute { axis: ab }) | (JointKind::Prismatic { axis: aa }, JointKind::Prismatic { axis: ab }) => {
                 assert!((aa - ab).norm() < 1e-12, "{n} axis");
                 assert_eq!(ba.joint.limits, bb.joint.limits, "{n} limits");
             }
@@ -61,10 +61,37 @@ fn human_round_trip() {
 #[test]
 fn random_tree_round_trip() {
     for seed in 0..20 {
-        let m = random_tree(12, seed);
-        let imp = from_urdf_str(&to_urdf(&m)).expect("re-import");
-        assert_same(&m, &imp.model);
+        for m in [random_tree(12, seed), dhm_core::samples::random_mixed_tree(12, seed)] {
+            let imp = from_urdf_str(&to_urdf(&m)).expect("re-import");
+            assert_same(&m, &imp.model);
+        }
     }
+}
+
+#[test]
+fn a_prismatic_joint_slides_its_child_along_the_axis_with_its_limits() {
+    let xml = r#"<robot name="slider">
+  <link name="rail"/>
+  <link name="carriage"><inertial><origin xyz="0 0 0"/><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="slide" type="prismatic">
+    <parent link="rail"/><child link="carriage"/>
+    <origin xyz="0.1 0 0.5" rpy="0 0 1.5707963267948966"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.02" upper="0.04" effort="20" velocity="0.2"/>
+  </joint>
+</robot>"#;
+    let m = from_urdf_str(xml).expect("prismatic URDF").model;
+    let j = &m.body(m.body_id("carriage").expect("carriage")).joint;
+    assert!(matches!(j.kind, JointKind::Prismatic { axis } if axis == Vec3::x()), "{:?}", j.kind);
+    let l = &j.limits;
+    assert_eq!((l.q_min, l.q_max, l.tau_min, l.tau_max, l.velocity), (-0.02, 0.04, -20.0, 20.0, 0.2));
+    // The joint frame is turned 90° about z: its x axis is the rail's y.
+    let mut data = m.make_data();
+    let q = DVec::from_element(1, 0.03);
+    forward_kinematics(&m, &mut data, &BaseMotion::fixed(Vec3::zeros()), &q).expect("fk");
+    let p = data.world_from_body[m.body_id("carriage").expect("carriage").0].translation;
+    assert!((p - Vec3::new(0.1, 0.03, 0.5)).norm() < 1e-15, "{p}");
+    assert!(to_urdf(&m).contains("type=\"prismatic\""));
 }
 
 #[test]
@@ -133,10 +160,15 @@ fn err(xml: &str) -> UrdfError {
 fn bad_urdf_gives_typed_errors() {
     let e = err("<robot name=\"t\"><link name=\"a\"></robot>");
     assert!(matches!(e, UrdfError::Xml(_)) && e.to_string().contains("1:"), "{e}");
-    let e =
-        err("<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
-    assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "slide" && joint_type == "prismatic"), "{e}");
-    assert!(e.to_string().contains("unsupported"));
+    for ty in ["floating", "planar"] {
+        let e = err(&format!(
+            "<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"free\" type=\"{ty}\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"
+        ));
+        assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "free" && joint_type == ty), "{e}");
+        assert!(e.to_string().contains("unsupported") && e.to_string().contains("'free'") && e.to_string().contains("line 2"), "{e}");
+    }
+    let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+    assert!(e.to_string().contains("'slide'") && e.to_string().contains("needs <limit>"), "{e}");
     let e = err("<robot><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"nowhere\"/></joint></robot>");
     assert!(e.to_string().contains("nowhere") && e.to_string().contains("joint 'j'"), "{e}");
     let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1 x 0\"/></joint></robot>");

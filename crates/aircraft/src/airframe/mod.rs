@@ -24,6 +24,10 @@ mod file;
 /// The built-in Airplane A data file (embedded).
 pub const AIRPLANE_A_TOML: &str = include_str!("../../data/airplane_a.toml");
 
+/// Minimum airspeed accepted by the aerodynamic model, and the floor of the airspeed that
+/// propulsion divides by (m/s).
+pub const MIN_AIRSPEED_MPS: f64 = 1.0;
+
 /// A closed interval `[min, max]` in SI units (rad or N).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Limits {
@@ -164,7 +168,7 @@ impl Propulsion {
         match self.model {
             PropulsionModel::ConstantThrust => setting_n,
             PropulsionModel::ConstantPower => {
-                let t = setting_n * self.reference_airspeed_mps / axial_airspeed_mps.max(crate::aero::MIN_AIRSPEED_MPS);
+                let t = setting_n * self.reference_airspeed_mps / axial_airspeed_mps.max(MIN_AIRSPEED_MPS);
                 self.thrust_n.clamp(t)
             }
         }
@@ -175,7 +179,7 @@ impl Propulsion {
     pub fn setting_for(&self, thrust_n: f64, axial_airspeed_mps: f64) -> f64 {
         match self.model {
             PropulsionModel::ConstantThrust => thrust_n,
-            PropulsionModel::ConstantPower => thrust_n * axial_airspeed_mps.max(crate::aero::MIN_AIRSPEED_MPS) / self.reference_airspeed_mps,
+            PropulsionModel::ConstantPower => thrust_n * axial_airspeed_mps.max(MIN_AIRSPEED_MPS) / self.reference_airspeed_mps,
         }
     }
 }
@@ -313,11 +317,11 @@ impl Airframe {
             return Err(AircraftError::InvalidValue { field: "reference.altitude".into(), value: self.reference.altitude_m, reason: "must be finite".into() });
         }
         pos("reference.airspeed", self.reference.airspeed_mps)?;
-        if !(self.propulsion.reference_airspeed_mps.is_finite() && self.propulsion.reference_airspeed_mps >= crate::aero::MIN_AIRSPEED_MPS) {
+        if !(self.propulsion.reference_airspeed_mps.is_finite() && self.propulsion.reference_airspeed_mps >= MIN_AIRSPEED_MPS) {
             return Err(AircraftError::InvalidValue {
                 field: "propulsion.reference_airspeed".into(),
                 value: self.propulsion.reference_airspeed_mps,
-                reason: format!("must be finite and >= {} m/s", crate::aero::MIN_AIRSPEED_MPS),
+                reason: format!("must be finite and >= {} m/s", MIN_AIRSPEED_MPS),
             });
         }
         if !self.propulsion.torque_coefficient_m.is_finite() {

@@ -5,20 +5,19 @@
 //! `pAᵢ = vᵢ ×* Iᵢ vᵢ − fextᵢ`. Pass 2 (leaves to root): `U = IA s`, `D = sᵀU`,
 //! `u = τ − sᵀpA`, `Ia = IA − U Uᵀ/D`, `pa = pA + Ia c + U u/D`, accumulated into the parent.
 //! Fixed joints pass `IA` and `pA + IA c` on whole. Pass 3: `a = x⁻¹ a_λ + c`,
-//! `q̈ = (u − Uᵀa)/D`, `a += s q̈`. Output: `data.ddq` [rad/s²].
+//! `q̈ = (u − Uᵀa)/D`, `a += s q̈`. Output: `data.ddq` [rad/s² or m/s²].
 //!
 //! `Ia` moves to the parent in 3×3 blocks (`spatial::articulated`: the symmetric rank-1 update,
-//! then cross products for the translation, none for a zero one). For a joint about a coordinate
-//! axis `±e_K` (every joint of the built-in human), U is ±column K of IA and D its diagonal
+//! then cross products for the translation, none for a zero one). For a revolute joint about a
+//! coordinate axis `±e_K` (every joint of the built-in human), U is ±column K of IA and D its diagonal
 //! entry; if its placement has no rotation either, `parent_from_body` rotates in one coordinate
 //! plane, and its transforms of `Ia`, `pa` and `a` touch that plane only (the products of the
 //! general forms without their exact zeros).
 
-use super::crba::{coordinate_axis, JointRotation};
-use super::{check_fext, check_q, check_v, joint_axis, parent_entry};
+use super::{check_fext, check_q, check_v, parent_entry};
 use crate::error::DimError;
-use crate::math::{DVec, Mat6, Real, Vec3, Vec6};
-use crate::model::{BaseMotion, Data, Model};
+use crate::math::{DVec, Mat6, Real, Vec6};
+use crate::model::{coordinate_axis, BaseMotion, Data, JointKind, Model};
 use crate::spatial::{ArticulatedBlocks, Force, Motion};
 
 /// Joint accelerations under torques `tau` at `(q, v)`, given the base motion and external
@@ -34,8 +33,8 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v
         let x = super::kinematics::pose_body(data, base, i, b, q);
         let vp = parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last, &base.velocity);
         let mut vi = x.inv_act_motion(&vp);
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            vi.angular += ax * v[d];
+        if let Some(d) = b.dof {
+            b.joint.kind.add_motion(&mut vi, v[d]);
         }
         data.v[i] = vi;
         last = vi;
@@ -78,10 +77,9 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
     let (v, tau) = (v.as_slice(), tau.as_slice());
     for (i, b) in bodies.iter().enumerate() {
         let vi = data.v[i];
-        let axis = joint_axis(&b.joint.kind);
-        data.c[i] = match (b.dof, axis) {
-            (Some(d), Some(ax)) => velocity_product(&vi, ax, v[d]),
-            _ => Motion::zero(),
+        data.c[i] = match b.dof {
+            Some(d) => b.joint.kind.velocity_product(&vi, v[d]),
+            None => Motion::zero(),
         };
         // A massless body (the intermediate bodies of a multi-axis joint) starts from zero: the
         // products with its zero inertia left out (only the sign of an exact zero may differ).
@@ -102,9 +100,9 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         let b = &bodies[i];
         let ia = &data.ia[i];
         let ci = data.c[i].to_vec6();
-        let (ia_pass, pa_pass) = match (b.dof, joint_axis(&b.joint.kind)) {
-            (Some(d), Some(ax)) => {
-                let (u_vec, dd, uu) = joint_projections(ia, &data.pa[i], ax, tau[d]);
+        let (ia_pass, pa_pass) = match b.dof {
+            Some(d) => {
+                let (u_vec, dd, uu) = joint_projections(ia, &data.pa[i], &b.joint.kind, tau[d]);
                 data.u_vec[i] = u_vec;
                 let d_inv = 1.0 / dd;
                 data.d[i] = dd;
@@ -118,7 +116,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
                 let pa = data.pa[i].to_vec6() + ia * ci + u_vec * ((uu - u_vec.dot(&ci)) * d_inv);
                 (ia_a, pa)
             }
-            _ => {
+            None => {
                 if b.parent.is_none() {
                     continue;
                 }
@@ -128,25 +126,7 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         if let Some(p) = b.parent {
             let x = &data.parent_from_body[i];
             let pa_pass = Force::from_vec6(&pa_pass);
-            let (ia_p, pa_p) = (&mut data.ia[p.0], &mut data.pa[p.0]);
-            match b.rotation {
-                JointRotation::AboutX => {
-                    ia_pass.add_moved_about::<0>(x, ia_p);
-                    *pa_p += x.act_force_about::<0>(&pa_pass);
-                }
-                JointRotation::AboutY => {
-                    ia_pass.add_moved_about::<1>(x, ia_p);
-                    *pa_p += x.act_force_about::<1>(&pa_pass);
-                }
-                JointRotation::AboutZ => {
-                    ia_pass.add_moved_about::<2>(x, ia_p);
-                    *pa_p += x.act_force_about::<2>(&pa_pass);
-                }
-                JointRotation::General => {
-                    ia_pass.add_moved(x, ia_p);
-                    *pa_p += x.act_force(&pa_pass);
-                }
-            }
+            b.rotation.add_articulated(&ia_pass, &pa_pass, x, &mut data.ia[p.0], &mut data.pa[p.0]);
         }
     }
     let (mut prev, mut last) = (usize::MAX, Motion::zero());
@@ -154,10 +134,10 @@ fn aba_passes(model: &Model, data: &mut Data, base: &BaseMotion, v: &DVec, tau: 
         let b = &bodies[i];
         let ap = parent_entry(&data.a, b.parent, prev, &last, &base.acceleration);
         let mut ai = b.rotation.inv_act_motion(&data.parent_from_body[i], &ap) + data.c[i];
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+        if let Some(d) = b.dof {
             let qdd = (data.u[i] - data.u_vec[i].dot(&ai.to_vec6())) * data.d_inv[i];
             data.ddq.as_mut_slice()[d] = qdd;
-            ai.angular += ax * qdd;
+            b.joint.kind.add_motion(&mut ai, qdd);
         }
         data.a[i] = ai;
         (prev, last) = (i, ai);
@@ -184,8 +164,8 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
         let b = &bodies[i];
         let dpa_i = data.dpa[i];
         let mut dpa = dpa_i.to_vec6();
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            let du = dtau[d] - ax.dot(&dpa_i.angular);
+        if let Some(d) = b.dof {
+            let du = dtau[d] - b.joint.kind.project(&dpa_i);
             data.du[i] = du;
             dpa += data.u_vec[i] * (du * data.d_inv[i]);
         }
@@ -200,10 +180,10 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
             Some(p) => b.rotation.inv_act_motion(&data.parent_from_body[i], &data.da[p.0]),
             None => Motion::zero(),
         };
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
+        if let Some(d) = b.dof {
             let dqdd = (data.du[i] - data.u_vec[i].dot(&da.to_vec6())) * data.d_inv[i];
             data.ddq.as_mut_slice()[d] += dqdd;
-            da.angular += ax * dqdd;
+            b.joint.kind.add_motion(&mut da, dqdd);
         }
         data.da[i] = da;
         if b.parent.is_none() {
@@ -213,48 +193,28 @@ pub(crate) fn aba_torque_change(model: &Model, data: &mut Data, dtau: &DVec) {
     }
 }
 
-/// `c = v × s q̇` for `s = [a; 0]`; for `a = ±e_K`, `w = a_K q̇` and in components (i, j) of both
-/// parts `(x_j w, −x_i w)`, 0 in K: the general cross product's products without its exact zeros
-/// (only the sign of an exact zero may differ).
+/// `U = IA s`, `D = sᵀ U` and `u = τ − sᵀ pA`: for `s = [a; 0]` (revolute) the angular columns
+/// of IA times a; for `a = ±e_K`, ±column K of IA, its diagonal entry and `τ ∓ pA.angular[K]` (the
+/// same numbers without the products with zeros, the sign exact); for `s = [0; a]` (prismatic)
+/// the linear columns times a.
 #[inline]
-fn velocity_product(vi: &Motion, a: &Vec3, qd: Real) -> Motion {
-    // A constant K for each axis: with a K known at compile time the result stays in registers
-    // (written at a run-time index, it goes through memory, and reading it back as a whole
-    // waits on the partial stores).
-    match coordinate_axis(a) {
-        Some(0) => velocity_product_about::<0>(vi, a[0] * qd),
-        Some(1) => velocity_product_about::<1>(vi, a[1] * qd),
-        Some(2) => velocity_product_about::<2>(vi, a[2] * qd),
-        _ => vi.cross_motion(&Motion::new(a * qd, Vec3::zeros())),
-    }
-}
-
-/// [`velocity_product`] for `a = ±e_K`, `w = a_K q̇`.
-#[inline(always)]
-fn velocity_product_about<const K: usize>(vi: &Motion, w: Real) -> Motion {
-    let (i, j) = ((K + 1) % 3, (K + 2) % 3);
-    let mut c = Motion::zero();
-    c.angular[i] = vi.angular[j] * w;
-    c.angular[j] = -(vi.angular[i] * w);
-    c.linear[i] = vi.linear[j] * w;
-    c.linear[j] = -(vi.linear[i] * w);
-    c
-}
-
-/// `U = IA s`, `D = sᵀ U` and `u = τ − sᵀ pA` for `s = [a; 0]`: the angular columns of IA times
-/// a; for `a = ±e_K`, ±column K of IA, its diagonal entry and `τ ∓ pA.angular[K]` (the same
-/// numbers without the products with zeros, the sign exact).
-#[inline]
-fn joint_projections(ia: &Mat6, pa: &Force, a: &Vec3, tau: Real) -> (Vec6, Real, Real) {
-    match coordinate_axis(a) {
-        Some(k) => {
-            let sign = a[k];
-            (ia.column(k) * sign, ia[(k, k)], tau - sign * pa.angular[k])
+fn joint_projections(ia: &Mat6, pa: &Force, kind: &JointKind, tau: Real) -> (Vec6, Real, Real) {
+    match kind {
+        JointKind::Revolute { axis: a } => match coordinate_axis(a) {
+            Some(k) => {
+                let sign = a[k];
+                (ia.column(k) * sign, ia[(k, k)], tau - sign * pa.angular[k])
+            }
+            None => {
+                let u_vec: Vec6 = ia.fixed_columns::<3>(0) * a;
+                (u_vec, a.dot(&u_vec.fixed_rows::<3>(0)), tau - a.dot(&pa.angular))
+            }
+        },
+        JointKind::Prismatic { axis: a } => {
+            let u_vec: Vec6 = ia.fixed_columns::<3>(3) * a;
+            (u_vec, a.dot(&u_vec.fixed_rows::<3>(3)), tau - a.dot(&pa.linear))
         }
-        None => {
-            let u_vec: Vec6 = ia.fixed_columns::<3>(0) * a;
-            (u_vec, a.dot(&u_vec.fixed_rows::<3>(0)), tau - a.dot(&pa.angular))
-        }
+        JointKind::Fixed => (Vec6::zeros(), 0.0, tau),
     }
 }
 
@@ -287,7 +247,7 @@ mod tests {
     fn a_torque_change_after_aba_is_the_aba_of_the_changed_torques() {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut r = |n: usize, s: Real| DVec::from_fn(n, |_, _| rng.random_range(-s..s));
-        let models = [samples::random_tree(12, 3), samples::arm7(), crate::HumanModel::builtin_male().unwrap().model];
+        let models = [samples::random_tree(12, 3), samples::random_mixed_tree(12, 3), samples::arm7(), crate::HumanModel::builtin_male().unwrap().model];
         for model in &models {
             let n = model.nv();
             let (mut d1, mut d2) = (model.make_data(), model.make_data());

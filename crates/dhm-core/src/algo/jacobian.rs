@@ -8,11 +8,13 @@
 //! - [`ReferenceFrame::World`]: `[ωₖ; pₖ × ωₖ]`, the spatial twist at the world origin;
 //! - [`ReferenceFrame::Local`]: the `LocalWorldAligned` column rotated into the frame's axes.
 //!
+//! A prismatic DOF moves every point alike: its column is `[0; world_R_body · axis]` in world
+//! axes (`World` and `LocalWorldAligned`), rotated into the frame's axes for `Local`.
+//!
 //! Requires [`forward_kinematics`](super::forward_kinematics) at the same q first.
 
-use super::joint_axis;
 use crate::math::Vec3;
-use crate::model::{Data, FrameId, Model};
+use crate::model::{Data, FrameId, JointKind, Model};
 
 /// In which frame a Jacobian is expressed (Pinocchio's `ReferenceFrame`).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -34,12 +36,13 @@ pub fn frame_jacobian<'a>(model: &Model, data: &'a mut Data, frame: FrameId, ref
     let mut b = Some(f.body);
     while let Some(id) = b {
         let body = model.body(id);
-        if let (Some(d), Some(ax)) = (body.dof, joint_axis(&body.joint.kind)) {
+        if let (Some(d), Some(ax)) = (body.dof, body.joint.kind.axis()) {
             let x = &data.world_from_body[id.0];
             let w = x.rotation * ax;
-            let lin: Vec3 = match reference {
-                ReferenceFrame::World => x.translation.cross(&w),
-                _ => w.cross(&(p - x.translation)),
+            let (w, lin): (Vec3, Vec3) = match (&body.joint.kind, reference) {
+                (JointKind::Prismatic { .. }, _) => (Vec3::zeros(), w),
+                (_, ReferenceFrame::World) => (w, x.translation.cross(&w)),
+                _ => (w, w.cross(&(p - x.translation))),
             };
             let (w, lin) = match reference {
                 ReferenceFrame::Local => (world_from_frame.rotation.tr_mul(&w), world_from_frame.rotation.tr_mul(&lin)),

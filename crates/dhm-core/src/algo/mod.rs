@@ -6,12 +6,13 @@
 //!
 //! | symbol | meaning |
 //! | --- | --- |
-//! | `s` | joint motion subspace `[axis; 0]` (revolute joint at the body origin) |
+//! | `s` | joint motion subspace: `[axis; 0]` (revolute joint at the body origin), `[0; axis]` (prismatic) |
 //! | `x` | `parent_from_body` (the inverse of Featherstone's `ⁱX_λ(i)`) |
 //! | `v`, `a` | body twist and spatial acceleration, body frame |
 //! | `fext` | external wrench on each body, body frame, about the body origin |
 
 pub mod aba;
+pub mod composite;
 pub mod crba;
 pub mod energy;
 pub mod jacobian;
@@ -19,25 +20,17 @@ pub mod kinematics;
 pub mod rnea;
 
 pub use aba::{aba, base_wrench};
-pub use crba::{composite_inertias, crba, nonlinear_effects};
+pub use composite::composite_inertias;
+pub use crba::crba;
 pub use energy::{center_of_mass, kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, ReferenceFrame};
 pub use kinematics::{forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration, frame_velocity, update_frame_placements};
-pub use rnea::rnea;
+pub use rnea::{nonlinear_effects, rnea};
 
 use crate::error::{check_len, DimError};
-use crate::math::{DVec, Vec3};
-use crate::model::{JointKind, Model};
-use crate::spatial::{Force, Motion};
-
-/// The motion subspace of a joint, or `None` for a fixed joint.
-#[inline]
-pub(crate) fn joint_axis(kind: &JointKind) -> Option<&Vec3> {
-    match kind {
-        JointKind::Revolute { axis } => Some(axis),
-        JointKind::Fixed => None,
-    }
-}
+use crate::math::DVec;
+use crate::model::Model;
+use crate::spatial::Force;
 
 /// Body i's parent's entry of `values` (the base's, `base`, for a root), in a pass over the
 /// bodies (parents first) that has just computed body `prev`'s as `last` (in index order
@@ -51,12 +44,6 @@ pub(crate) fn parent_entry<T: Copy>(values: &[T], parent: Option<crate::model::B
         Some(p) => values[p.0],
         None => *base,
     }
-}
-
-/// `s · qd` as a motion.
-#[inline]
-pub(crate) fn axis_motion(axis: &Vec3, qd: f64) -> Motion {
-    Motion::new(axis * qd, Vec3::zeros())
 }
 
 pub(crate) fn check_q(model: &Model, q: &DVec) -> Result<(), DimError> {

@@ -1,18 +1,17 @@
 //! Recursive Newton–Euler algorithm: inverse dynamics `τ = ID(q, q̇, q̈, base, fext)`
-//! (RBDA Table 5.1).
+//! (RBDA Table 5.1), and at q̈ = 0 the nonlinear effects `b = C q̇ + g − Jᵀ fext`.
 //!
 //! Forward pass: body twists and accelerations (with the base's, gravity folded in); body
 //! forces `fᵢ = Iᵢ aᵢ + vᵢ ×* Iᵢ vᵢ − fextᵢ`. Backward pass: `τᵢ = sᵢᵀ fᵢ`,
-//! `f_λ += x fᵢ`. Output: `data.tau`, length nv [N·m].
+//! `f_λ += x fᵢ`. Output: `data.tau`, length nv [N·m or N].
 //!
-//! The forward pass takes the planar forms of ABA (`algo::aba`): for a joint about a coordinate
-//! axis whose placement has no rotation, `x⁻¹` and the joint's terms touch one coordinate plane
+//! The forward pass takes the planar forms of ABA (`algo::aba`): for a revolute joint about a
+//! coordinate axis whose placement has no rotation, `x⁻¹` and the joint's terms touch one coordinate plane
 //! (the general products without their exact zeros, so the same roundings). A massless body
 //! (the intermediate bodies of a multi-axis joint) has `fᵢ = 0` without the products.
 
-use super::crba::JointRotation;
-use super::kinematics::{add_joint_motion_about, pose_body};
-use super::{check_fext, check_q, check_v, joint_axis, parent_entry};
+use super::kinematics::pose_body;
+use super::{check_fext, check_q, check_v, parent_entry};
 use crate::error::DimError;
 use crate::math::DVec;
 use crate::model::{BaseMotion, Data, Model};
@@ -22,6 +21,17 @@ use crate::spatial::{Force, Motion};
 /// wrenches (`fext[i]` on body i, body frame, about its origin; `None` for none).
 pub fn rnea<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, a: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
     rnea_impl(model, data, base, q, v, Some(a), fext)
+}
+
+/// Nonlinear effects `b(q, q̇) = C(q, q̇) q̇ + g(q) − Jᵀ fext` (RNEA at q̈ = 0) into `data.nle`,
+/// so that `M q̈ + b = τ` always holds (M from [`crba`](super::crba())).
+pub fn nonlinear_effects<'a>(model: &Model, data: &'a mut Data, base: &BaseMotion, q: &DVec, v: &DVec, fext: Option<&[Force]>) -> Result<&'a DVec, DimError> {
+    check_q(model, q)?;
+    check_v(model, "v", v)?;
+    check_fext(model, fext)?;
+    rnea_impl(model, data, base, q, v, None, fext)?;
+    data.nle.copy_from(&data.tau);
+    Ok(&data.nle)
 }
 
 /// RNEA with `a = 0` when `a` is `None` (nonlinear effects), without allocating a zero vector.
@@ -62,38 +72,15 @@ fn forward_pass(model: &Model, data: &mut Data, base: &BaseMotion, q: Option<&DV
     let (v, a) = (v.as_slice(), a.map(|a| a.as_slice()));
     let (mut last_v, mut last_a) = (Motion::zero(), Motion::zero());
     for (i, b) in model.bodies().iter().enumerate() {
-        let ax = joint_axis(&b.joint.kind);
-        let form = b.rotation;
         let x = match q {
             Some(q) => pose_body(data, base, i, b, q),
             None => data.parent_from_body[i],
         };
         let vp = parent_entry(&data.v, b.parent, i.wrapping_sub(1), &last_v, &base.velocity);
         let ap = parent_entry(&data.a, b.parent, i.wrapping_sub(1), &last_a, &base.acceleration);
-        let (mut vi, mut ai) = match form {
-            JointRotation::AboutX => (x.inv_act_motion_about::<0>(&vp), x.inv_act_motion_about::<0>(&ap)),
-            JointRotation::AboutY => (x.inv_act_motion_about::<1>(&vp), x.inv_act_motion_about::<1>(&ap)),
-            JointRotation::AboutZ => (x.inv_act_motion_about::<2>(&vp), x.inv_act_motion_about::<2>(&ap)),
-            JointRotation::General => (x.inv_act_motion(&vp), x.inv_act_motion(&ap)),
-        };
-        if let (Some(d), Some(ax)) = (b.dof, ax) {
-            let qdd = a.map(|a| a[d]);
-            match form {
-                JointRotation::AboutX => add_joint_motion_about::<0>(&mut vi, &mut ai, ax[0], v[d], qdd),
-                JointRotation::AboutY => add_joint_motion_about::<1>(&mut vi, &mut ai, ax[1], v[d], qdd),
-                JointRotation::AboutZ => add_joint_motion_about::<2>(&mut vi, &mut ai, ax[2], v[d], qdd),
-                JointRotation::General => {
-                    // s q̇ = [axis q̇; 0]: vᵢ += s q̇ and aᵢ += vᵢ ×ₘ s q̇ without the zero linear
-                    // part's products.
-                    let w = ax * v[d];
-                    vi.angular += w;
-                    ai.angular += vi.angular.cross(&w);
-                    ai.linear += vi.linear.cross(&w);
-                    if let Some(qdd) = qdd {
-                        ai.angular += ax * qdd;
-                    }
-                }
-            }
+        let (mut vi, mut ai) = b.rotation.inv_act_motions(&x, &vp, &ap);
+        if let Some(d) = b.dof {
+            b.rotation.add_joint_motion(&b.joint.kind, &mut vi, &mut ai, v[d], a.map(|a| a[d]));
         }
         data.v[i] = vi;
         data.a[i] = ai;
@@ -125,8 +112,8 @@ pub(crate) fn rnea_backward<'a>(model: &Model, data: &'a mut Data, fext: Option<
             None => data.f[i],
         };
         data.f[i] = fi;
-        if let (Some(d), Some(ax)) = (b.dof, joint_axis(&b.joint.kind)) {
-            data.tau[d] = ax.dot(&fi.angular);
+        if let Some(d) = b.dof {
+            data.tau[d] = b.joint.kind.project(&fi);
         }
         if let Some(p) = b.parent {
             let fp = data.parent_from_body[i].act_force(&fi);
@@ -174,17 +161,27 @@ mod tests {
         let bodies = model.bodies();
         let (mut vs, mut as_, mut fs) = (Vec::<Vec6>::new(), Vec::<Vec6>::new(), Vec::<Vec6>::new());
         let mut xs = Vec::new();
+        let mut ss = Vec::new();
         for b in bodies {
             let p = &b.joint.parent_from_joint;
-            let (s, qi) = match (&b.joint.kind, b.dof) {
-                (JointKind::Revolute { axis }, Some(d)) => (Vec6::new(axis.x, axis.y, axis.z, 0.0, 0.0, 0.0), d),
-                _ => (Vec6::zeros(), usize::MAX),
+            let z = Vec3::zeros();
+            // The motion subspace and parent_from_body.
+            let (s, qd, qdd, x) = match (&b.joint.kind, b.dof) {
+                (JointKind::Revolute { axis }, Some(d)) => (
+                    Vec6::new(axis.x, axis.y, axis.z, z.x, z.y, z.z),
+                    v[d],
+                    a[d],
+                    SpatialTransform::new(p.rotation * rotation_about(axis, q[d]), p.translation),
+                ),
+                (JointKind::Prismatic { axis }, Some(d)) => (
+                    Vec6::new(z.x, z.y, z.z, axis.x, axis.y, axis.z),
+                    v[d],
+                    a[d],
+                    SpatialTransform::new(p.rotation, p.translation + p.rotation * (axis * q[d])),
+                ),
+                _ => (Vec6::zeros(), 0.0, 0.0, *p),
             };
-            let (qd, qdd, rot) = match qi {
-                usize::MAX => (0.0, 0.0, p.rotation),
-                d => (v[d], a[d], p.rotation * rotation_about(&s.fixed_rows::<3>(0).into(), q[d])),
-            };
-            let x = SpatialTransform::new(rot, p.translation);
+            ss.push(s);
             let xup = x.inverse().motion_matrix();
             let (vp, ap) = match b.parent {
                 Some(pa) => (vs[pa.0], as_[pa.0]),
@@ -200,8 +197,8 @@ mod tests {
         }
         let mut tau = DVec::zeros(model.nv());
         for i in (0..bodies.len()).rev() {
-            if let (JointKind::Revolute { axis }, Some(d)) = (&bodies[i].joint.kind, bodies[i].dof) {
-                tau[d] = Vec6::new(axis.x, axis.y, axis.z, 0.0, 0.0, 0.0).dot(&fs[i]);
+            if let Some(d) = bodies[i].dof {
+                tau[d] = ss[i].dot(&fs[i]);
             }
             if let Some(p) = bodies[i].parent {
                 let fp = xs[i].force_matrix() * fs[i];
@@ -214,9 +211,11 @@ mod tests {
     #[test]
     fn rnea_and_the_kinematics_passes_match_the_matrix_form_on_planar_and_general_joints() {
         // The human and the arm take the planar paths (coordinate axes, placements without
-        // rotation, massless intermediate bodies); the random trees the general ones.
+        // rotation, massless intermediate bodies); the random trees the general ones, and
+        // prismatic joints among them.
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         let mut models: Vec<Model> = (0..3).map(|s| crate::samples::random_tree(4 + 5 * s as usize, s)).collect();
+        models.extend((0..3).map(|s| crate::samples::random_mixed_tree(4 + 5 * s as usize, s)));
         models.push(crate::samples::arm7());
         models.push(crate::HumanModel::builtin_male().unwrap().model);
         for model in &models {

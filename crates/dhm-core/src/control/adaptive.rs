@@ -13,20 +13,22 @@
 //! The projection and [`freeze_learning`] are ours (the paper is silent): muscles can stiffen a
 //! joint only so far by co-contraction, and without a bound a persistent error (a saturated or
 //! deflected joint) makes K_a grow as `ε_track εᵀ / γ` without limit.
+//!
+//! K_a, D_a and their rates are held row-major (`k_a[7 r + c] = K_a[r, c]`), as the human's state
+//! holds them ([`RowMajor7`]).
 
 use crate::math::{Mat7, Real, Vec7};
 
-/// Torques and adaptation rates of one limb for one evaluation.
+/// A 7×7 matrix stored row-major: entry (r, c) at `7 r + c`.
+pub type RowMajor7 = [Real; 49];
+
+/// The torques and γ of one evaluation of the law (the rates go to the caller's arrays).
 #[derive(Clone, Copy, Debug, Default)]
 pub struct AdaptiveTerms {
     /// τ_PD [N·m].
     pub tau_pd: Vec7,
     /// τ_aPD [N·m].
     pub tau_apd: Vec7,
-    /// K̇_a [N·m/(rad·s)].
-    pub k_a_rate: Mat7,
-    /// Ḋ_a [N·m·s/(rad·s)].
-    pub d_a_rate: Mat7,
     /// γ [see eq. 11].
     pub gamma: Real,
 }
@@ -70,61 +72,17 @@ impl AdaptiveBounds {
     }
 }
 
-/// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`.
-pub fn adaptive_terms(g: &LimbGains, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> AdaptiveTerms {
-    adaptive_terms_within(g, &AdaptiveBounds::new(g), e, ed, k_a, d_a)
-}
-
-/// [`adaptive_terms`] with the projection bounds of `g` computed beforehand.
-pub fn adaptive_terms_within(g: &LimbGains, bounds: &AdaptiveBounds, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> AdaptiveTerms {
-    let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
-    let tau_apd = k_a * e + d_a * ed;
-    let track = e + ed * g.kappa;
-    let gamma = g.a / (1.0 + g.b * track.norm());
-    let k_a_rate = Mat7::from_fn(|r, c| projected_rate(track[r] * e[c], k_a[(r, c)], gamma, g.q_p[r], bounds.k_a[(r, c)]));
-    let d_a_rate = Mat7::from_fn(|r, c| projected_rate(track[r] * ed[c], d_a[(r, c)], gamma, g.q_d[r], bounds.d_a[(r, c)]));
-    AdaptiveTerms { tau_pd, tau_apd, k_a_rate, d_a_rate, gamma }
-}
-
-/// The rate of one entry `m` of K_a (D_a) in row r (eqs. 9, 10): learning `learn = ε_track[r] ε[c]`
-/// (`ε_track[r] ε̇[c]`) and forgetting, scaled by Q_P[r] (Q_D[r]); parameter projection: an entry
-/// at its bound stops growing (forgetting still shrinks it).
-#[inline(always)]
-fn projected_rate(learn: Real, m: Real, gamma: Real, q_r: Real, bound: Real) -> Real {
-    let rate = (learn - m * gamma) * q_r;
-    // `&`, not `&&`: both tests always, a select rather than a branch (the same value).
-    if (m.abs() >= bound) & (rate * m > 0.0) {
-        0.0
-    } else {
-        rate
-    }
-}
-
-/// The torques and γ of [`adaptive_terms_within`], for a caller that holds K_a and D_a and their
-/// rates row-major (see [`adaptive_terms_row_major`]).
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct RowMajorTerms {
-    /// τ_PD [N·m].
-    pub tau_pd: Vec7,
-    /// τ_aPD [N·m].
-    pub tau_apd: Vec7,
-    /// γ [see eq. 11].
-    pub gamma: Real,
-}
-
-/// [`adaptive_terms_within`] on K_a and D_a stored row-major (`k_a[7 r + c] = K_a[r, c]`, the
-/// human's state layout), writing K̇_a and Ḋ_a row-major into `k_a_rate` and `d_a_rate`: the same
-/// operations in the same order (the products `K_a ε` summed over the columns left to right, as
-/// nalgebra's matrix-vector product does), so the same numbers bit for bit, without the transposed
-/// copies of the matrices and their rates.
-pub(crate) fn adaptive_terms_row_major(
+/// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`, with the
+/// projection bounds of the gains `g`, writing K̇_a [N·m/(rad·s)] and Ḋ_a [N·m·s/(rad·s)] into
+/// `k_a_rate` and `d_a_rate`. The products `K_a ε` are summed over the columns left to right.
+pub fn adaptive_terms(
     g: &LimbGains,
     bounds: &AdaptiveBounds,
     e: &Vec7,
     ed: &Vec7,
-    (k_a, d_a): (&[Real; 49], &[Real; 49]),
-    (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]),
-) -> RowMajorTerms {
+    (k_a, d_a): (&RowMajor7, &RowMajor7),
+    (k_a_rate, d_a_rate): (&mut RowMajor7, &mut RowMajor7),
+) -> AdaptiveTerms {
     let tau_pd = g.k.component_mul(e) + g.d.component_mul(ed);
     let track = e + ed * g.kappa;
     let gamma = g.a / (1.0 + g.b * track.norm());
@@ -146,30 +104,30 @@ pub(crate) fn adaptive_terms_row_major(
             d_rate[c] = projected_rate(track[r] * ed[c], d_row[c], gamma, g.q_d[r], d_bound[c]);
         }
     }
-    RowMajorTerms { tau_pd, tau_apd, gamma }
+    AdaptiveTerms { tau_pd, tau_apd, gamma }
 }
 
-/// Saturation-aware learning (anti-windup): for a joint whose torque is at its limit, the
-/// learning term of its rows of K̇_a and Ḋ_a is dropped and only forgetting remains,
-/// `K̇_a[j,:] = −Q_P[j] γ K_a[j,:]`. The paper is silent here; without it a saturated joint's
-/// persistent error makes K_a grow without bound (`ε_track εᵀ / γ` with γ → a/(1 + b‖ε‖)) and the
-/// limb cannot let go after the load is gone. Physiologically: stiffness beyond what the
-/// saturated muscles can deliver is not learnt.
-pub fn freeze_learning(terms: &mut AdaptiveTerms, j: usize, g: &LimbGains, k_a: &Mat7, d_a: &Mat7) {
-    for c in 0..7 {
-        terms.k_a_rate[(j, c)] = -g.q_p[j] * terms.gamma * k_a[(j, c)];
-        terms.d_a_rate[(j, c)] = -g.q_d[j] * terms.gamma * d_a[(j, c)];
+/// The rate of one entry `m` of K_a (D_a) in row r (eqs. 9, 10): learning `learn = ε_track[r] ε[c]`
+/// (`ε_track[r] ε̇[c]`) and forgetting, scaled by Q_P[r] (Q_D[r]); parameter projection: an entry
+/// at its bound stops growing (forgetting still shrinks it).
+#[inline(always)]
+fn projected_rate(learn: Real, m: Real, gamma: Real, q_r: Real, bound: Real) -> Real {
+    let rate = (learn - m * gamma) * q_r;
+    // `&`, not `&&`: both tests always, a select rather than a branch (the same value).
+    if (m.abs() >= bound) & (rate * m > 0.0) {
+        0.0
+    } else {
+        rate
     }
 }
 
-/// [`freeze_learning`] on row-major K_a, D_a and their rates (see [`adaptive_terms_row_major`]).
-pub(crate) fn freeze_learning_row_major(
-    j: usize,
-    g: &LimbGains,
-    gamma: Real,
-    (k_a, d_a): (&[Real; 49], &[Real; 49]),
-    (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]),
-) {
+/// Saturation-aware learning (anti-windup): for a joint j whose torque is at its limit, the
+/// learning term of its rows of K̇_a and Ḋ_a is dropped and only forgetting remains,
+/// `K̇_a[j,:] = −Q_P[j] γ K_a[j,:]` (γ of [`adaptive_terms`]). The paper is silent here; without it
+/// a saturated joint's persistent error makes K_a grow without bound (`ε_track εᵀ / γ` with
+/// γ → a/(1 + b‖ε‖)) and the limb cannot let go after the load is gone. Physiologically:
+/// stiffness beyond what the saturated muscles can deliver is not learnt.
+pub fn freeze_learning(j: usize, g: &LimbGains, gamma: Real, (k_a, d_a): (&RowMajor7, &RowMajor7), (k_a_rate, d_a_rate): (&mut RowMajor7, &mut RowMajor7)) {
     for c in 0..7 {
         k_a_rate[7 * j + c] = -g.q_p[j] * gamma * k_a[7 * j + c];
         d_a_rate[7 * j + c] = -g.q_d[j] * gamma * d_a[7 * j + c];
@@ -197,12 +155,27 @@ pub fn limit_torque(tau: Real, lo: Real, hi: Real) -> (Real, Real) {
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::unwrap_used)]
     use super::*;
 
     fn gains() -> LimbGains {
         let k = Vec7::from_fn(|i, _| 10.0 + i as Real);
         let d = k * 0.2;
         LimbGains { k, d, q_p: k * 3.0, q_d: d * 3.0, kappa: 0.1, a: 0.01, b: 5.0, max_ratio: 1e9 }
+    }
+
+    fn rows(m: &Mat7) -> RowMajor7 {
+        std::array::from_fn(|k| m[(k / 7, k % 7)])
+    }
+    fn matrix(a: &RowMajor7) -> Mat7 {
+        Mat7::from_fn(|r, c| a[7 * r + c])
+    }
+
+    /// The law on K_a, D_a: τ's and γ, and the rates as matrices.
+    fn evaluate(g: &LimbGains, e: &Vec7, ed: &Vec7, k_a: &Mat7, d_a: &Mat7) -> (AdaptiveTerms, Mat7, Mat7) {
+        let (mut k_rate, mut d_rate) = ([0.0; 49], [0.0; 49]);
+        let t = adaptive_terms(g, &AdaptiveBounds::new(g), e, ed, (&rows(k_a), &rows(d_a)), (&mut k_rate, &mut d_rate));
+        (t, matrix(&k_rate), matrix(&d_rate))
     }
 
     #[test]
@@ -213,9 +186,9 @@ mod tests {
         let ed = Vec7::from_fn(|i, _| 0.02 * (1.0 - i as Real * 0.3));
         let (mut k_a, mut d_a) = (Mat7::zeros(), Mat7::zeros());
         for _ in 0..200_000 {
-            let t = adaptive_terms(&g, &e, &ed, &k_a, &d_a);
-            k_a += t.k_a_rate * 1e-3;
-            d_a += t.d_a_rate * 1e-3;
+            let (_, k_rate, d_rate) = evaluate(&g, &e, &ed, &k_a, &d_a);
+            k_a += k_rate * 1e-3;
+            d_a += d_rate * 1e-3;
         }
         let track = e + ed * g.kappa;
         let gamma = g.a / (1.0 + g.b * track.norm());
@@ -223,7 +196,7 @@ mod tests {
         assert!((k_a - k_ss).amax() < 1e-4 * k_ss.amax(), "{}", (k_a - k_ss).amax());
         assert!((d_a - d_ss).amax() < 1e-3 * d_ss.amax(), "{}", (d_a - d_ss).amax());
         // The learnt stiffness acts against the error (a positive-definite part along ε).
-        let t = adaptive_terms(&g, &e, &Vec7::zeros(), &k_a, &d_a);
+        let (t, _, _) = evaluate(&g, &e, &Vec7::zeros(), &k_a, &d_a);
         assert!(e.dot(&t.tau_apd) > 0.0 && e.dot(&t.tau_pd) > 0.0);
     }
 
@@ -233,7 +206,7 @@ mod tests {
         let e = Vec7::repeat(0.5);
         let mut ka = Mat7::zeros();
         for _ in 0..200_000 {
-            ka += adaptive_terms(&g, &e, &Vec7::zeros(), &ka, &Mat7::zeros()).k_a_rate * 1e-3;
+            ka += evaluate(&g, &e, &Vec7::zeros(), &ka, &Mat7::zeros()).1 * 1e-3;
         }
         for r in 0..7 {
             for c in 0..7 {
@@ -248,17 +221,21 @@ mod tests {
         let g = gains();
         let e = Vec7::repeat(0.1);
         let ka = Mat7::repeat(2.0);
-        let mut t = adaptive_terms(&g, &e, &Vec7::zeros(), &ka, &Mat7::zeros());
-        assert!(t.k_a_rate[(2, 0)] > 0.0, "learning while unsaturated");
-        freeze_learning(&mut t, 2, &g, &ka, &Mat7::zeros());
-        assert!(t.k_a_rate.row(2).iter().all(|&r| r < 0.0), "only forgetting on the saturated row");
-        assert!(t.k_a_rate[(1, 0)] > 0.0, "other rows keep learning");
+        let (k_a, d_a) = (rows(&ka), [0.0; 49]);
+        let (mut k_rate, mut d_rate) = ([0.0; 49], [0.0; 49]);
+        let t = adaptive_terms(&g, &AdaptiveBounds::new(&g), &e, &Vec7::zeros(), (&k_a, &d_a), (&mut k_rate, &mut d_rate));
+        assert!(k_rate[7 * 2] > 0.0, "learning while unsaturated");
+        freeze_learning(2, &g, t.gamma, (&k_a, &d_a), (&mut k_rate, &mut d_rate));
+        assert!(k_rate[14..21].iter().all(|&r| r < 0.0), "only forgetting on the saturated row");
+        assert!(k_rate[7] > 0.0, "other rows keep learning");
     }
 
     #[test]
-    fn the_row_major_law_gives_the_matrix_law_bit_for_bit() {
-        // Errors and matrices of mixed signs, some entries at their bounds (projection active),
-        // zeros (signed zeros in the products), and two saturated rows.
+    fn the_law_is_eqs_6_to_11_with_the_projection_bit_for_bit() {
+        // Reference: the equations in nalgebra's matrix form (K_a ε as a matrix-vector product,
+        // the rates entry by entry), on errors and matrices of mixed signs, some entries at their
+        // bounds (projection active), zeros (signed zeros in the products), and two saturated
+        // rows.
         let g = LimbGains { max_ratio: 0.5, ..gains() };
         let bounds = AdaptiveBounds::new(&g);
         let wave = |i: usize, f: Real| (f * (i as Real + 1.0)).sin();
@@ -274,22 +251,37 @@ mod tests {
                 wave(7 * c + r, 0.53)
             }
         });
-        let mut want = adaptive_terms_within(&g, &bounds, &e, &ed, &k_a, &d_a);
-        let (k_rows, d_rows) = (k_a.transpose(), d_a.transpose());
-        let (k_rows, d_rows): (&[Real; 49], &[Real; 49]) = (k_rows.as_slice().try_into().unwrap(), d_rows.as_slice().try_into().unwrap());
+        let tau_pd = g.k.component_mul(&e) + g.d.component_mul(&ed);
+        let tau_apd = k_a * e + d_a * ed;
+        let track = e + ed * g.kappa;
+        let gamma = g.a / (1.0 + g.b * track.norm());
+        let rate = |learn: Real, m: Real, q: Real, bound: Real| {
+            let r = (learn - m * gamma) * q;
+            if m.abs() >= bound && r * m > 0.0 {
+                0.0
+            } else {
+                r
+            }
+        };
+        let mut k_want = Mat7::from_fn(|r, c| rate(track[r] * e[c], k_a[(r, c)], g.q_p[r], bounds.k_a[(r, c)]));
+        let mut d_want = Mat7::from_fn(|r, c| rate(track[r] * ed[c], d_a[(r, c)], g.q_d[r], bounds.d_a[(r, c)]));
+        let (k_rows, d_rows) = (rows(&k_a), rows(&d_a));
         let (mut k_rate, mut d_rate) = ([0.0; 49], [0.0; 49]);
-        let got = adaptive_terms_row_major(&g, &bounds, &e, &ed, (k_rows, d_rows), (&mut k_rate, &mut d_rate));
+        let got = adaptive_terms(&g, &bounds, &e, &ed, (&k_rows, &d_rows), (&mut k_rate, &mut d_rate));
         for j in [1, 4] {
-            freeze_learning(&mut want, j, &g, &k_a, &d_a);
-            freeze_learning_row_major(j, &g, got.gamma, (k_rows, d_rows), (&mut k_rate, &mut d_rate));
+            for c in 0..7 {
+                k_want[(j, c)] = -g.q_p[j] * gamma * k_a[(j, c)];
+                d_want[(j, c)] = -g.q_d[j] * gamma * d_a[(j, c)];
+            }
+            freeze_learning(j, &g, got.gamma, (&k_rows, &d_rows), (&mut k_rate, &mut d_rate));
         }
         let bits = |v: &[Real]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
-        assert_eq!(bits(got.tau_pd.as_slice()), bits(want.tau_pd.as_slice()));
-        assert_eq!(bits(got.tau_apd.as_slice()), bits(want.tau_apd.as_slice()));
-        assert_eq!(got.gamma.to_bits(), want.gamma.to_bits());
-        assert_eq!(bits(&k_rate), bits(want.k_a_rate.transpose().as_slice()));
-        assert_eq!(bits(&d_rate), bits(want.d_a_rate.transpose().as_slice()));
-        assert!(want.k_a_rate.iter().any(|&r| r == 0.0), "the projection is active somewhere");
+        assert_eq!(bits(got.tau_pd.as_slice()), bits(tau_pd.as_slice()));
+        assert_eq!(bits(got.tau_apd.as_slice()), bits(tau_apd.as_slice()));
+        assert_eq!(got.gamma.to_bits(), gamma.to_bits());
+        assert_eq!(bits(&k_rate), bits(&rows(&k_want)));
+        assert_eq!(bits(&d_rate), bits(&rows(&d_want)));
+        assert!(k_want.iter().any(|&r| r == 0.0), "the projection is active somewhere");
     }
 
     #[test]

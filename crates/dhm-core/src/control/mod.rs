@@ -6,5 +6,5 @@ pub mod adaptive;
 pub mod filter;
 pub mod params;
 
-pub use adaptive::{adaptive_terms, adaptive_terms_within, freeze_learning, limit_torque, AdaptiveBounds, AdaptiveTerms, LimbGains};
+pub use adaptive::{adaptive_terms, freeze_learning, limit_torque, AdaptiveBounds, AdaptiveTerms, LimbGains, RowMajor7};
 pub use params::ControlParams;

@@ -120,7 +120,7 @@ impl Human {
         // posture instead of a whole-body RNEA per stage.
         // Only the arms' reference posture changes in a step: the update recomputes what they move.
         if self.ref_inertia_q.as_slice() != self.q_ref_full.as_slice() {
-            algo::crba::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
+            algo::composite::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
                 .map_err(dim)?;
             self.ref_inertia_q.as_mut_slice().copy_from_slice(self.q_ref_full.as_slice());
         }
@@ -130,7 +130,7 @@ impl Human {
             let (vi, ai) = (seat_from_body.inv_act_motion(&seat_f.velocity), seat_from_body.inv_act_motion(&seat_f.acceleration));
             let ic = &self.data_ref.composite[i];
             let f = ic.mul_motion(&ai) + vi.cross_force(&ic.mul_motion(&vi));
-            let g_ff = algo::joint_axis(&model.dof_joint(d).kind).map_or(0.0, |a| a.dot(&f.angular));
+            let g_ff = model.dof_joint(d).kind.project(&f);
             let e = self.q_ref_full.as_slice()[d] - q.as_slice()[d];
             let ed = -v.as_slice()[d];
             let pd = self.posture_k.as_slice()[k] * e + self.posture_d.as_slice()[k] * ed;

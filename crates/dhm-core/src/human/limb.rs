@@ -7,8 +7,7 @@ use super::outputs::HumanOutputs;
 use super::HumanError;
 use crate::algo;
 use crate::anthropometry::LimbChain;
-use crate::control::adaptive::{adaptive_terms_row_major, freeze_learning_row_major};
-use crate::control::{filter, limit_torque, AdaptiveBounds, LimbGains};
+use crate::control::{adaptive_terms, filter, freeze_learning, limit_torque, AdaptiveBounds, LimbGains};
 use crate::ik::{IkError, IkResult, IkTarget, LimbIk};
 use crate::math::{DVec, Real, Vec3, Vec7};
 use crate::model::{BaseMotion, BodyId, Data, SubModel};
@@ -270,13 +269,13 @@ impl LimbCtl {
         let adaptive: (&[Real; 49], &[Real; 49]) = (entries(x, b.k_a()), entries(x, b.d_a()));
         let (k_a_rate, d_a_rate) = xd.as_mut_slice()[b.k_a()..b.d_a() + 49].split_at_mut(49);
         let (k_a_rate, d_a_rate): (&mut [Real; 49], &mut [Real; 49]) = (as_array_mut(k_a_rate), as_array_mut(d_a_rate));
-        let terms = adaptive_terms_row_major(&self.gains, &self.bounds, &e, &ed, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
+        let terms = adaptive_terms(&self.gains, &self.bounds, &e, &ed, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
         let mut util = [0.0; 7];
         for j in 0..7 {
             let raw = tau_i[j] + terms.tau_pd[j] + terms.tau_apd[j];
             let (t, u) = limit_torque(raw, self.tau_lo[j], self.tau_hi[j]);
             if t != raw {
-                freeze_learning_row_major(j, &self.gains, terms.gamma, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
+                freeze_learning(j, &self.gains, terms.gamma, adaptive, (&mut *k_a_rate, &mut *d_a_rate));
             }
             tau.as_mut_slice()[self.chain.dofs[j]] = t;
             util[j] = u;

@@ -180,7 +180,7 @@ impl LimbIk {
             dof_body[k] = b;
             let ax = match limb_model.body(b).joint.kind {
                 JointKind::Revolute { axis } => axis,
-                JointKind::Fixed => return Err(not(format!("DOF {k} is not revolute"))),
+                JointKind::Prismatic { .. } | JointKind::Fixed => return Err(not(format!("DOF {k} is not revolute"))),
             };
             if (ax - expected[k]).norm() > 1e-6 {
                 return Err(not(format!(

@@ -1,9 +1,8 @@
 //! The preallocated workspace of the algorithms (Pinocchio's `Data`, MuJoCo's `mjData`).
 
-use super::Model;
-use crate::algo::crba::{JointRotation, OriginInertia};
+use super::{JointRotation, Model};
 use crate::math::{DMat, DVec, Mat6, Mat6x, Real, Vec6};
-use crate::spatial::{Force, Inertia, Motion, SpatialTransform};
+use crate::spatial::{Force, Inertia, Motion, OriginInertia, SpatialTransform};
 
 /// Workspace and results of the algorithms. Made once by [`Model::make_data`]; no algorithm
 /// allocates afterwards. Per-body vectors have one entry per body, in the model's body order.
@@ -53,9 +52,9 @@ pub struct Data {
     /// incremental update of the composite inertias.
     pub(crate) crb_posed: Vec<bool>,
     pub(crate) crb_dirty: Vec<bool>,
-    /// Joint torques [N·m] (RNEA output), length nv.
+    /// Joint torques [N·m] (forces \[N\] at prismatic joints; RNEA output), length nv.
     pub tau: DVec,
-    /// Joint accelerations [rad/s²] (ABA output), length nv.
+    /// Joint accelerations [rad/s² or m/s²] (ABA output), length nv.
     pub ddq: DVec,
     /// Joint-space mass matrix M [kg·m²], nv×nv, both triangles filled (CRBA output).
     pub mass_matrix: DMat,

@@ -1,27 +1,29 @@
 //! The immutable kinematic tree ([`Model`]), its builder, and the moving base.
 //!
 //! Topology (as in Pinocchio): every body has exactly one joint to its parent (or to the base,
-//! for a root body), so body `i` and joint `i` share the index [`BodyId`]. Revolute joints carry
-//! one degree of freedom each; fixed joints none. Bodies are stored parents-first.
+//! for a root body), so body `i` and joint `i` share the index [`BodyId`]. Revolute and prismatic
+//! joints carry one degree of freedom each; fixed joints none. Bodies are stored parents-first.
 //!
 //! Frames: joint `i` sits at `parent_from_joint` in its parent's body frame; body `i`'s frame is
-//! the joint frame rotated by `q` about the joint axis: `parent_from_body(q) = parent_from_joint ·
-//! Rot(axis, q)`. A root body's "parent" is the base frame (see [`BaseMotion`]).
+//! the joint frame rotated by `q` about the joint axis, `parent_from_body(q) = parent_from_joint ·
+//! Rot(axis, q)`, or moved by `q` along it, `parent_from_joint · Trans(axis q)` (see
+//! [`JointKind`]). A root body's "parent" is the base frame (see [`BaseMotion`]).
 
 mod base;
 mod data;
+mod joint;
 mod state;
 mod subtree;
 
 pub use base::BaseMotion;
 pub use data::Data;
+pub(crate) use joint::{coordinate_axis, joint_transform, JointRotation};
+pub use joint::{Joint, JointKind, JointLimits};
 pub use state::State;
 pub use subtree::SubModel;
 
-use crate::algo::crba::{rotation_form, JointRotation};
-use crate::algo::joint_axis;
 use crate::error::{ModelError, StateError};
-use crate::math::{Mat3, Real, Vec3};
+use crate::math::{Mat3, Real};
 use crate::spatial::{Inertia, SpatialTransform};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -32,81 +34,6 @@ pub struct BodyId(pub usize);
 /// Index of an operational frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct FrameId(pub usize);
-
-/// The kind of a joint.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum JointKind {
-    /// One rotational DOF about `axis` (unit vector, joint frame = body frame axes).
-    Revolute {
-        /// Unit rotation axis.
-        axis: Vec3,
-    },
-    /// No DOF: the body is welded to its parent.
-    Fixed,
-}
-
-/// Position and torque limits of one revolute DOF.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointLimits {
-    /// Lower position limit \[rad\].
-    pub q_min: Real,
-    /// Upper position limit \[rad\].
-    pub q_max: Real,
-    /// Most negative torque the joint can produce [N·m] (≤ 0 for a muscle-driven joint).
-    pub tau_min: Real,
-    /// Most positive torque [N·m].
-    pub tau_max: Real,
-    /// Largest speed magnitude [rad/s] (informational; exported to URDF).
-    pub velocity: Real,
-}
-
-impl Default for JointLimits {
-    /// Unlimited: ±∞ everywhere.
-    fn default() -> Self {
-        Self { q_min: -Real::INFINITY, q_max: Real::INFINITY, tau_min: -Real::INFINITY, tau_max: Real::INFINITY, velocity: Real::INFINITY }
-    }
-}
-
-/// A joint: name, kind, placement in the parent body's frame and limits.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Joint {
-    /// Unique joint name (a DOF takes its joint's name).
-    pub name: String,
-    /// Revolute or fixed.
-    pub kind: JointKind,
-    /// Joint frame in the parent body's frame (or in the base frame for a root body).
-    pub parent_from_joint: SpatialTransform,
-    /// Limits (used by revolute joints only).
-    pub limits: JointLimits,
-}
-
-impl Joint {
-    /// A revolute joint about `axis` (normalised by the builder), unlimited.
-    pub fn revolute(name: impl Into<String>, parent_from_joint: SpatialTransform, axis: Vec3) -> Self {
-        Self { name: name.into(), kind: JointKind::Revolute { axis }, parent_from_joint, limits: JointLimits::default() }
-    }
-    /// A fixed joint.
-    pub fn fixed(name: impl Into<String>, parent_from_joint: SpatialTransform) -> Self {
-        Self { name: name.into(), kind: JointKind::Fixed, parent_from_joint, limits: JointLimits::default() }
-    }
-    /// Sets the position limits \[rad\].
-    pub fn with_position_limits(mut self, q_min: Real, q_max: Real) -> Self {
-        self.limits.q_min = q_min;
-        self.limits.q_max = q_max;
-        self
-    }
-    /// Sets the torque limits [N·m].
-    pub fn with_torque_limits(mut self, tau_min: Real, tau_max: Real) -> Self {
-        self.limits.tau_min = tau_min;
-        self.limits.tau_max = tau_max;
-        self
-    }
-    /// Sets the speed limit [rad/s].
-    pub fn with_velocity_limit(mut self, velocity: Real) -> Self {
-        self.limits.velocity = velocity;
-        self
-    }
-}
 
 /// A rigid body with its parent joint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -119,10 +46,10 @@ pub struct Body {
     pub joint: Joint,
     /// Inertia in the body frame.
     pub inertia: Inertia,
-    /// Index of the joint's DOF in q and v, if revolute.
+    /// Index of the joint's DOF in q and v, if revolute or prismatic.
     pub dof: Option<usize>,
     /// The form of `parent_from_body`'s rotation at every finite q, set by the build: about the
-    /// coordinate axis K for a joint about `±e_K` whose placement has no rotation (then
+    /// coordinate axis K for a revolute joint about `±e_K` whose placement has no rotation (then
     /// `parent_from_body`'s rotation is `Rot(±e_K, q)` itself), general otherwise. A deserialised
     /// body takes the general form, right for any rotation.
     #[serde(skip)]
@@ -172,7 +99,7 @@ impl Model {
     pub fn num_bodies(&self) -> usize {
         self.bodies.len()
     }
-    /// Number of degrees of freedom (nq = nv; all joints are revolute or fixed).
+    /// Number of degrees of freedom (nq = nv; all joints are revolute, prismatic or fixed).
     pub fn nv(&self) -> usize {
         self.dof_body.len()
     }
@@ -270,25 +197,6 @@ impl Model {
             crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).tau_max)),
         )
     }
-    /// Whether forward dynamics is defined: every DOF moves inertia, i.e. its mass-matrix diagonal
-    /// at the neutral pose is positive (above 1e-12 of the largest). A joint whose subtree has no
-    /// mass or rotational inertia about its axis (a URDF link without `<inertial>`, a point mass
-    /// on the axis) gives ABA a zero pivot: [`crate::algo::aba()`] would return non-finite
-    /// accelerations. Kinematics (FK, Jacobians, IK) needs no inertia. Built-in human models pass.
-    pub fn check_dynamics(&self) -> Result<(), crate::error::ModelError> {
-        let mut data = crate::model::Data::new(self);
-        let invalid = |what: String, why: String| crate::error::ModelError::Invalid { what, why };
-        let m = crate::algo::crba(self, &mut data, &self.neutral()).map_err(|e| invalid("the mass matrix".into(), e.to_string()))?;
-        let largest = m.diagonal().iter().fold(0.0f64, |a, d| a.max(d.abs()));
-        match self.dof_names().zip(m.diagonal().iter()).find(|(_, d)| d.is_nan() || **d <= 1e-12 * largest) {
-            Some((dof, d)) => Err(invalid(
-                format!("joint DOF '{dof}'"),
-                format!("moves no inertia (mass-matrix diagonal {d:e} kg m² at the neutral pose), so forward dynamics divides by zero"),
-            )),
-            None => Ok(()),
-        }
-    }
-
     /// The neutral configuration: zero, clamped into the position limits.
     pub fn neutral(&self) -> crate::math::DVec {
         let n = self.nv();
@@ -416,7 +324,7 @@ impl ModelBuilder {
             if (r.transpose() * r - crate::math::Mat3::identity()).abs().max() > 1e-6 || r.determinant() < 0.0 {
                 return Err(ModelError::Invalid { what: format!("joint '{jn}' placement"), why: "rotation is not orthonormal with det +1".into() });
             }
-            if let JointKind::Revolute { axis } = &mut b.joint.kind {
+            if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &mut b.joint.kind {
                 let norm = axis.norm();
                 if !norm.is_finite() || norm < 1e-9 {
                     return Err(ModelError::Invalid { what: format!("joint '{jn}' axis"), why: format!("must be a non-zero finite vector, got {axis:?}") });
@@ -441,10 +349,9 @@ impl ModelBuilder {
                 b.dof = Some(dof_body.len());
                 dof_body.push(BodyId(i));
             }
-            b.rotation = if b.joint.parent_from_joint.rotation == Mat3::identity() {
-                rotation_form(joint_axis(&b.joint.kind), &Mat3::identity())
-            } else {
-                JointRotation::General
+            b.rotation = match &b.joint.kind {
+                JointKind::Revolute { axis } if b.joint.parent_from_joint.rotation == Mat3::identity() => JointRotation::of_axis(axis),
+                _ => JointRotation::General,
             };
             b.massless = b.inertia.is_massless();
         }

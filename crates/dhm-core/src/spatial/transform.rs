@@ -116,6 +116,43 @@ impl SpatialTransform {
         let r = &self.rotation;
         Motion { angular: tr_rotate_about::<K>(r, &m.angular), linear: tr_rotate_about::<K>(r, &(m.linear - self.translation.cross(&m.angular))) }
     }
+    /// `x f` for each force of `fs`, in place, for a rotation about coordinate axis K: as
+    /// [`Self::act_force_about`], without the translation's terms when it is zero (the
+    /// intermediate bodies of a multi-axis joint).
+    #[inline]
+    pub(crate) fn act_forces_about<const K: usize>(&self, fs: &mut [Force]) {
+        let (r, t) = (&self.rotation, &self.translation);
+        if *t == Vec3::zeros() {
+            for f in fs {
+                *f = Force { angular: rotate_about::<K>(r, &f.angular), linear: rotate_about::<K>(r, &f.linear) };
+            }
+        } else {
+            for f in fs {
+                let lin = rotate_about::<K>(r, &f.linear);
+                *f = Force { angular: rotate_about::<K>(r, &f.angular) + t.cross(&lin), linear: lin };
+            }
+        }
+    }
+    /// `self · b_from_c` for `b_from_c` rotating about coordinate axis K (row and column K of its
+    /// rotation those of the identity): column K of the rotation is self's as it is and the other
+    /// two come from two products each (the same roundings as the 3×3 product's: only its exact
+    /// zeros left out); when `b_from_c` has no translation (the intermediate bodies of a
+    /// multi-axis joint), the translation is self's.
+    #[inline]
+    pub(crate) fn compose_about<const K: usize>(&self, b_from_c: &SpatialTransform) -> SpatialTransform {
+        let (i, j) = ((K + 1) % 3, (K + 2) % 3);
+        let (ra, rb) = (&self.rotation, &b_from_c.rotation);
+        let mut rotation = *ra;
+        for c in [i, j] {
+            let (bi, bj) = (rb[(i, c)], rb[(j, c)]);
+            for r in 0..3 {
+                rotation[(r, c)] = ra[(r, i)] * bi + ra[(r, j)] * bj;
+            }
+        }
+        let t = &b_from_c.translation;
+        let translation = if *t == Vec3::zeros() { self.translation } else { ra * t + self.translation };
+        SpatialTransform { rotation, translation }
+    }
     /// The 6×6 motion transform matrix `ᵃX_b = [R 0; [t]×R R]`.
     pub fn motion_matrix(&self) -> Mat6 {
         let mut x = Mat6::zeros();
