@@ -4,7 +4,7 @@
 use dhm_core::algo::{forward_kinematics, forward_kinematics_vel, frame_jacobian, frame_velocity, rnea, update_frame_placements, ReferenceFrame};
 use dhm_core::anthropometry::HumanModel;
 use dhm_core::math::{DVec, Mat3, Vec3};
-use dhm_core::samples::random_tree;
+use dhm_core::samples::{random_mixed_tree, random_tree};
 use dhm_core::urdf::{from_urdf_str, matrix_from_rpy, rpy_from_matrix, to_urdf, UrdfError};
 use dhm_core::{BaseMotion, FrameKind, JointKind, Model};
 
@@ -22,7 +22,7 @@ fn assert_same(a: &Model, b: &Model) {
         let (xa, xb) = (&ba.joint.parent_from_joint, &bb.joint.parent_from_joint);
         assert!((xa.rotation - xb.rotation).abs().max() < 1e-12 && (xa.translation - xb.translation).norm() < 1e-12, "{n} placement");
         match (&ba.joint.kind, &bb.joint.kind) {
-            (JointKind::Revolute { axis: aa }, JointKind::Revolute { axis: ab }) => {
+            (JointKind::Revolute { axis: aa }, JointKind::Revolute { axis: ab }) | (JointKind::Prismatic { axis: aa }, JointKind::Prismatic { axis: ab }) => {
                 assert!((aa - ab).norm() < 1e-12, "{n} axis");
                 assert_eq!(ba.joint.limits, bb.joint.limits, "{n} limits");
             }
@@ -66,10 +66,37 @@ fn human_round_trip() {
 #[test]
 fn random_tree_round_trip() {
     for seed in 0..20 {
-        let m = random_tree(12, seed);
-        let imp = from_urdf_str(&to_urdf(&m)).expect("re-import");
-        assert_same(&m, &imp.model);
+        for m in [random_tree(12, seed), dhm_core::samples::random_mixed_tree(12, seed)] {
+            let imp = from_urdf_str(&to_urdf(&m)).expect("re-import");
+            assert_same(&m, &imp.model);
+        }
     }
+}
+
+#[test]
+fn a_prismatic_joint_slides_its_child_along_the_axis_with_its_limits() {
+    let xml = r#"<robot name="slider">
+  <link name="rail"/>
+  <link name="carriage"><inertial><origin xyz="0 0 0"/><mass value="2"/><inertia ixx="0.1" ixy="0" ixz="0" iyy="0.1" iyz="0" izz="0.1"/></inertial></link>
+  <joint name="slide" type="prismatic">
+    <parent link="rail"/><child link="carriage"/>
+    <origin xyz="0.1 0 0.5" rpy="0 0 1.5707963267948966"/>
+    <axis xyz="1 0 0"/>
+    <limit lower="-0.02" upper="0.04" effort="20" velocity="0.2"/>
+  </joint>
+</robot>"#;
+    let m = from_urdf_str(xml).expect("prismatic URDF").model;
+    let j = &m.body(m.body_id("carriage").expect("carriage")).joint;
+    assert!(matches!(j.kind, JointKind::Prismatic { axis } if axis == Vec3::x()), "{:?}", j.kind);
+    let l = &j.limits;
+    assert_eq!((l.q_min, l.q_max, l.tau_min, l.tau_max, l.velocity), (-0.02, 0.04, -20.0, 20.0, 0.2));
+    // The joint frame is turned 90° about z: its x axis is the rail's y.
+    let mut data = m.make_data();
+    let q = DVec::from_element(1, 0.03);
+    forward_kinematics(&m, &mut data, &BaseMotion::fixed(Vec3::zeros()), &q).expect("fk");
+    let p = data.world_from_body[m.body_id("carriage").expect("carriage").0].translation;
+    assert!((p - Vec3::new(0.1, 0.03, 0.5)).norm() < 1e-15, "{p}");
+    assert!(to_urdf(&m).contains("type=\"prismatic\""));
 }
 
 #[test]
@@ -138,10 +165,15 @@ fn err(xml: &str) -> UrdfError {
 fn bad_urdf_gives_typed_errors() {
     let e = err("<robot name=\"t\"><link name=\"a\"></robot>");
     assert!(matches!(e, UrdfError::Xml(_)) && e.to_string().contains("1:"), "{e}");
-    let e =
-        err("<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
-    assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "slide" && joint_type == "prismatic"), "{e}");
-    assert!(e.to_string().contains("unsupported"));
+    for ty in ["floating", "planar"] {
+        let e = err(&format!(
+            "<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"free\" type=\"{ty}\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"
+        ));
+        assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 2 } if joint == "free" && joint_type == ty), "{e}");
+        assert!(e.to_string().contains("unsupported") && e.to_string().contains("'free'") && e.to_string().contains("line 2"), "{e}");
+    }
+    let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"slide\" type=\"prismatic\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>");
+    assert!(e.to_string().contains("'slide'") && e.to_string().contains("needs <limit>"), "{e}");
     let e = err("<robot><link name=\"a\"/><joint name=\"j\" type=\"fixed\"><parent link=\"a\"/><child link=\"nowhere\"/></joint></robot>");
     assert!(e.to_string().contains("nowhere") && e.to_string().contains("joint 'j'"), "{e}");
     let e = err("<robot><link name=\"a\"/><link name=\"b\"/><joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1 x 0\"/></joint></robot>");
@@ -264,11 +296,14 @@ fn every_link_but_a_massless_root_and_every_joint_is_a_named_frame() {
 
 #[test]
 fn a_frames_pose_is_its_parent_bodys_pose_times_its_placement() {
-    // On random trees through URDF: each joint frame at its parent's link frame (or the base)
-    // times the joint's placement and rotation, built here from the model's joints; each link
-    // frame on its joint frame; and every frame at its body's pose times its placement.
+    // On random trees of revolute, prismatic and fixed joints through URDF: each joint frame at
+    // its parent's link frame (or the base) times the joint's placement and motion (a rotation
+    // about or a translation along its axis), built here from the model's joints; each link frame
+    // on its joint frame; and every frame at its body's pose times its placement.
+    let mut prismatic = 0;
     for seed in 0..10 {
-        let m = from_urdf_str(&to_urdf(&random_tree(12, seed))).expect("import").model;
+        let m = from_urdf_str(&to_urdf(&random_mixed_tree(12, seed))).expect("import").model;
+        prismatic += m.bodies().iter().filter(|b| matches!(b.joint.kind, JointKind::Prismatic { .. })).count();
         let mut d = m.make_data();
         let world_from_base = dhm_core::spatial::SpatialTransform::new(rot(Vec3::new(0.3, -1.0, 0.4), 0.8), Vec3::new(0.5, -0.2, 1.5));
         let q = DVec::from_fn(m.nv(), |i, _| (1.7 * i as f64 + seed as f64).sin() * 2.0);
@@ -286,10 +321,11 @@ fn a_frames_pose_is_its_parent_bodys_pose_times_its_placement() {
                 None => world_from_base,
             };
             let motion = match (&j.kind, b.dof) {
-                (JointKind::Revolute { axis }, Some(i)) => rot(*axis, q[i]),
-                _ => Mat3::identity(),
+                (JointKind::Revolute { axis }, Some(i)) => dhm_core::spatial::SpatialTransform::new(rot(*axis, q[i]), Vec3::zeros()),
+                (JointKind::Prismatic { axis }, Some(i)) => dhm_core::spatial::SpatialTransform::from_translation(axis * q[i]),
+                _ => dhm_core::spatial::SpatialTransform::identity(),
             };
-            let want = parent * j.parent_from_joint * dhm_core::spatial::SpatialTransform::new(motion, Vec3::zeros());
+            let want = parent * j.parent_from_joint * motion;
             let id = m.frame_id_of(&j.name, FrameKind::Joint).expect("joint frame");
             for (what, got) in [("joint", &d.world_from_frame[id.0]), ("link", &d.world_from_frame[m.frame_id_of(&b.name, FrameKind::Link).expect("link").0])] {
                 assert!((got.rotation - want.rotation).abs().max() < 1e-13, "seed {seed}: {what} frame of {} rotation", j.name);
@@ -297,6 +333,7 @@ fn a_frames_pose_is_its_parent_bodys_pose_times_its_placement() {
             }
         }
     }
+    assert!(prismatic > 5, "{prismatic} prismatic joints");
 }
 
 #[test]
@@ -374,16 +411,4 @@ fn export_writes_the_operational_frames_only() {
     // The base link `world` becomes `base` on export; the rest is the same frame for frame.
     let frames = |m: &Model| m.frames().iter().map(|f| (f.name.clone(), f.kind, m.body(f.body).name.clone())).collect::<Vec<_>>();
     assert_eq!(frames(&m), frames(&again));
-}
-
-#[test]
-fn floating_and_planar_joints_are_refused_naming_the_joint_and_its_line() {
-    for ty in ["floating", "planar"] {
-        let xml = format!(
-            "<robot>\n<link name=\"a\"/>\n<link name=\"b\"/>\n<joint name=\"free\" type=\"{ty}\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>"
-        );
-        let e = err(&xml);
-        assert!(matches!(&e, UrdfError::Unsupported { joint, joint_type, line: 4 } if joint == "free" && joint_type == ty), "{e}");
-        assert!(e.to_string().contains("'free' (line 4)"), "{e}");
-    }
 }
