@@ -1,4 +1,5 @@
-//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous and fixed joints.
+//! URDF export of any [`Model`] and import of URDF trees of revolute, continuous, prismatic and
+//! fixed joints, with a frame of every link and joint.
 //!
 //! # Mapping
 //!
@@ -6,11 +7,32 @@
 //! | --- | --- |
 //! | `<link>` | a [`Body`](crate::Body); `<inertial>` → mass, CoM (`origin xyz`) and the rotational inertia about the CoM, rotated into the link frame by `origin rpy` (`I = R I' Rᵀ`) |
 //! | `<joint type="revolute|continuous">` | a revolute joint: `origin` → `parent_from_joint`, `axis` (default `1 0 0`) in the joint frame; continuous = no position limits |
+//! | `<joint type="prismatic">` | a prismatic joint: `origin` → `parent_from_joint`, `axis` (default `1 0 0`) in the joint frame, `<limit>` in m and N |
 //! | `<joint type="fixed">` | a fixed joint |
 //! | `<limit lower upper effort velocity>` | `q_min`, `q_max`, torque limits `[−effort, effort]`, speed limit; a missing attribute is unlimited |
 //! | `<dhm:limits q_min q_max tau_min tau_max velocity>` (extension, namespace [`DHM_NS`]) | the exact limits, asymmetric torque limits included; they take precedence over `<limit>` |
 //! | `<dhm:frame name link xyz rpy>` (extension, child of `<robot>`) | an operational [`Frame`](crate::Frame) |
 //! | the root link | if it has no `<inertial>` (or zero mass) it is the base frame itself; otherwise it becomes a body welded to the base by a fixed joint `base_to_<link>` |
+//!
+//! # Frames
+//!
+//! As Pinocchio's URDF parser makes a BODY frame of every link and a JOINT or FIXED_JOINT frame
+//! of every joint, import makes a [`FrameKind::Link`] frame named after every link that is a
+//! body, at identity in that body, and a [`FrameKind::Joint`] frame named after every joint, at
+//! identity in its child link's body (URDF puts a child link's frame on its joint's frame, so the
+//! two coincide at every q). The fixed joint `base_to_<link>` of a root link with mass is a joint
+//! frame too, so that an export and re-import keeps every frame. A link on a fixed joint is a
+//! body of its own here (not merged into its parent as in Pinocchio), so its frame is at its own
+//! placement. The one link that is no frame is a massless root link: it is the base, whose pose
+//! is [`BaseMotion::world_from_base`](crate::BaseMotion).
+//!
+//! The `<dhm:frame>` frames come first, in file order, so a model's operational frames keep their
+//! indices through a round trip; then per body, in the order of the bodies, its link frame and its
+//! joint frame. A name is unique within a kind: a link and a joint may share one, and so may an
+//! operational frame and a link (the built-in human's `head`). [`Model::frame_id`] resolves such
+//! a name to the operational frame and refuses a link and a joint of one name, naming both;
+//! [`Model::frame_id_of`] looks a name up within one kind. Export writes the operational frames
+//! only (the others are the links and joints themselves).
 //!
 //! Rotations: URDF `rpy = (r, p, y)` means `R = Rz(y) · Ry(p) · Rx(r)` (roll about the fixed x
 //! axis first), exactly `nalgebra::Rotation3::from_euler_angles(r, p, y)`. URDF has no
@@ -19,7 +41,8 @@
 //! Export: a massless root link `base` (renamed `base_` … if a body has that name) carries every
 //! root body; massless bodies (the intermediate bodies of multi-axis joints) are written
 //! without `<inertial>`, which URDF defines as zero mass and inertia. Revolute joints with both
-//! position limits finite are `revolute`, the others `continuous`. `<limit effort>` is
+//! position limits finite are `revolute`, the others `continuous`; prismatic joints `prismatic`
+//! (with `lower`/`upper` when finite). `<limit effort>` is
 //! `max(|tau_min|, tau_max)`, and `<limit velocity>` the speed limit (`0` if unlimited, the
 //! URDF habit); the exact, asymmetric limits go in `<dhm:limits>`. Numbers are written with
 //! Rust's shortest round-trip formatting, so a round trip is exact up to the rpy conversion
@@ -30,11 +53,12 @@
 //! `<calibration>`, `<safety_controller>`, `<transmission>`, `<gazebo>` and unknown elements,
 //! links with more than one parent joint (closed loops: the extra joints are dropped), links
 //! not reachable from a root, and several root links (all attached to the base). Joint types
-//! other than revolute, continuous and fixed are an error ([`UrdfError::Unsupported`]).
+//! other than revolute, continuous, prismatic and fixed (`floating`, `planar`) are an error
+//! naming the joint and its line ([`UrdfError::Unsupported`]).
 
 use crate::error::ModelError;
 use crate::math::{Mat3, Real, Vec3};
-use crate::model::{BodyId, Joint, JointKind, JointLimits, Model, ModelBuilder};
+use crate::model::{BodyId, FrameKind, Joint, JointKind, JointLimits, Model, ModelBuilder};
 use crate::spatial::{Inertia, SpatialTransform};
 use nalgebra as na;
 use std::collections::HashMap;
@@ -61,7 +85,7 @@ pub enum UrdfError {
         why: String,
     },
     /// A joint type the model cannot represent.
-    #[error("URDF: joint '{joint}' (line {line}): type '{joint_type}' is unsupported (only revolute, continuous and fixed)")]
+    #[error("URDF: joint '{joint}' (line {line}): type '{joint_type}' is unsupported (only revolute, continuous, prismatic and fixed)")]
     Unsupported {
         /// Joint name.
         joint: String,
@@ -175,6 +199,7 @@ pub fn to_urdf(model: &Model) -> String {
         let parent = b.parent.map_or(base.as_str(), |p| model.body(p).name.as_str());
         let (ty, axis) = match &j.kind {
             JointKind::Revolute { axis } => (if j.limits.q_min.is_finite() && j.limits.q_max.is_finite() { "revolute" } else { "continuous" }, Some(axis)),
+            JointKind::Prismatic { axis } => ("prismatic", Some(axis)),
             JointKind::Fixed => ("fixed", None),
         };
         let _ = writeln!(s, "  <joint name=\"{}\" type=\"{ty}\">", e(&j.name));
@@ -184,7 +209,8 @@ pub fn to_urdf(model: &Model) -> String {
             let _ = writeln!(s, "    <axis xyz=\"{}\"/>", vec3(axis));
             let effort = l.tau_min.abs().max(l.tau_max);
             let velocity = if l.velocity.is_finite() { l.velocity } else { 0.0 };
-            let pos = if ty == "revolute" { format!("lower=\"{}\" upper=\"{}\" ", num(l.q_min), num(l.q_max)) } else { String::new() };
+            let bounded = ty == "revolute" || (ty == "prismatic" && l.q_min.is_finite() && l.q_max.is_finite());
+            let pos = if bounded { format!("lower=\"{}\" upper=\"{}\" ", num(l.q_min), num(l.q_max)) } else { String::new() };
             let _ = writeln!(s, "    <limit {pos}effort=\"{}\" velocity=\"{}\"/>", num(effort), num(velocity));
             let _ = writeln!(
                 s,
@@ -198,7 +224,7 @@ pub fn to_urdf(model: &Model) -> String {
         }
         let _ = writeln!(s, "  </joint>");
     }
-    for f in model.frames() {
+    for f in model.frames().iter().filter(|f| f.kind == FrameKind::Operational) {
         let x = &f.body_from_frame;
         let _ = writeln!(
             s,
@@ -320,7 +346,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
     for n in joints {
         let jn = n.attribute("name").ok_or_else(|| cx.malformed("<joint>", n, "missing attribute 'name'"))?.to_string();
         let ty = n.attribute("type").ok_or_else(|| cx.malformed(format!("joint '{jn}'"), n, "missing attribute 'type'"))?;
-        if !matches!(ty, "revolute" | "continuous" | "fixed") {
+        if !matches!(ty, "revolute" | "continuous" | "prismatic" | "fixed") {
             return Err(UrdfError::Unsupported { joint: jn, joint_type: ty.into(), line: cx.line(n) });
         }
         let link_of = |tag: &str| -> Result<String, UrdfError> {
@@ -371,6 +397,8 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
     let mut b = ModelBuilder::new(name);
     let mut body_of: Vec<Option<BodyId>> = vec![None; links.len()];
     let mut reached = vec![false; links.len()];
+    // The links that became bodies, in the order they were added (depth first, as the build keeps).
+    let mut body_order: Vec<usize> = Vec::new();
     for &r in &roots {
         let (ln, node) = &links[r];
         let inertia = read_inertial(&cx, ln, *node)?;
@@ -378,6 +406,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
         if inertia.mass != 0.0 || inertia.inertia_com.iter().any(|&x| x != 0.0) {
             let id = b.add_body(ln.clone(), None, Joint::fixed(format!("base_to_{ln}"), SpatialTransform::identity()), inertia)?;
             body_of[r] = Some(id);
+            body_order.push(r);
         }
         reached[r] = true;
         stack.extend(children[r].iter().rev());
@@ -392,6 +421,7 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
             let inertia = read_inertial(&cx, ln, *node)?;
             let parent_body = body_of[link_index[&pj.parent]];
             body_of[i] = Some(b.add_body(ln.clone(), parent_body, joint, inertia)?);
+            body_order.push(i);
             stack.extend(children[i].iter().rev());
         }
     }
@@ -412,6 +442,13 @@ pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
         let xyz = cx.attr_vec3(&w, f, "xyz", Vec3::zeros())?;
         let rpy = cx.attr_vec3(&w, f, "rpy", Vec3::zeros())?;
         b.add_frame(fname, body, SpatialTransform::new(matrix_from_rpy(&rpy), xyz))?;
+    }
+    for &i in &body_order {
+        let Some(body) = body_of[i] else { continue };
+        let link = &links[i].0;
+        let joint = parent_joint[i].as_ref().map_or_else(|| format!("base_to_{link}"), |pj| pj.name.clone());
+        b.add_frame_of_kind(link.clone(), FrameKind::Link, body, SpatialTransform::identity())?;
+        b.add_frame_of_kind(joint, FrameKind::Joint, body, SpatialTransform::identity())?;
     }
     let model = b.build()?;
     if let Err(e) = model.check_dynamics() {
@@ -453,7 +490,7 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
     let mut l = JointLimits::default();
     if let Some(lim) = n.children().find(|c| c.has_tag_name("limit")) {
         let w = format!("{what} <limit>");
-        if ty == "revolute" {
+        if ty == "revolute" || ty == "prismatic" {
             l.q_min = cx.attr_num(&w, lim, "lower")?.unwrap_or(0.0);
             l.q_max = cx.attr_num(&w, lim, "upper")?.unwrap_or(0.0);
         }
@@ -468,8 +505,8 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
                 l.velocity = v;
             }
         }
-    } else if ty == "revolute" {
-        return Err(cx.malformed(&what, n, "a revolute joint needs <limit> (URDF spec)"));
+    } else if ty == "revolute" || ty == "prismatic" {
+        return Err(cx.malformed(&what, n, format!("a {ty} joint needs <limit> (URDF spec)")));
     }
     if let Some(d) = n.children().find(|c| c.tag_name().namespace() == Some(DHM_NS) && c.tag_name().name() == "limits") {
         let w = format!("{what} <dhm:limits>");
@@ -481,5 +518,6 @@ fn read_joint(cx: &Ctx, pj: &UJoint) -> Result<Joint, UrdfError> {
             }
         }
     }
-    Ok(Joint { name: pj.name.clone(), kind: JointKind::Revolute { axis }, parent_from_joint: placement, limits: l })
+    let kind = if ty == "prismatic" { JointKind::Prismatic { axis } } else { JointKind::Revolute { axis } };
+    Ok(Joint { name: pj.name.clone(), kind, parent_from_joint: placement, limits: l })
 }

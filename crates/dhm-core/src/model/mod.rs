@@ -1,27 +1,29 @@
 //! The immutable kinematic tree ([`Model`]), its builder, and the moving base.
 //!
 //! Topology (as in Pinocchio): every body has exactly one joint to its parent (or to the base,
-//! for a root body), so body `i` and joint `i` share the index [`BodyId`]. Revolute joints carry
-//! one degree of freedom each; fixed joints none. Bodies are stored parents-first.
+//! for a root body), so body `i` and joint `i` share the index [`BodyId`]. Revolute and prismatic
+//! joints carry one degree of freedom each; fixed joints none. Bodies are stored parents-first.
 //!
 //! Frames: joint `i` sits at `parent_from_joint` in its parent's body frame; body `i`'s frame is
-//! the joint frame rotated by `q` about the joint axis: `parent_from_body(q) = parent_from_joint ·
-//! Rot(axis, q)`. A root body's "parent" is the base frame (see [`BaseMotion`]).
+//! the joint frame rotated by `q` about the joint axis, `parent_from_body(q) = parent_from_joint ·
+//! Rot(axis, q)`, or moved by `q` along it, `parent_from_joint · Trans(axis q)` (see
+//! [`JointKind`]). A root body's "parent" is the base frame (see [`BaseMotion`]).
 
 mod base;
 mod data;
+mod joint;
 mod state;
 mod subtree;
 
 pub use base::BaseMotion;
 pub use data::Data;
+pub(crate) use joint::{coordinate_axis, joint_transform, JointRotation};
+pub use joint::{Joint, JointKind, JointLimits};
 pub use state::State;
 pub use subtree::SubModel;
 
-use crate::algo::crba::{rotation_form, JointRotation};
-use crate::algo::joint_axis;
 use crate::error::{ModelError, StateError};
-use crate::math::{Mat3, Real, Vec3};
+use crate::math::{Mat3, Real};
 use crate::spatial::{Inertia, SpatialTransform};
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -32,81 +34,6 @@ pub struct BodyId(pub usize);
 /// Index of an operational frame.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 pub struct FrameId(pub usize);
-
-/// The kind of a joint.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub enum JointKind {
-    /// One rotational DOF about `axis` (unit vector, joint frame = body frame axes).
-    Revolute {
-        /// Unit rotation axis.
-        axis: Vec3,
-    },
-    /// No DOF: the body is welded to its parent.
-    Fixed,
-}
-
-/// Position and torque limits of one revolute DOF.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct JointLimits {
-    /// Lower position limit \[rad\].
-    pub q_min: Real,
-    /// Upper position limit \[rad\].
-    pub q_max: Real,
-    /// Most negative torque the joint can produce [N·m] (≤ 0 for a muscle-driven joint).
-    pub tau_min: Real,
-    /// Most positive torque [N·m].
-    pub tau_max: Real,
-    /// Largest speed magnitude [rad/s] (informational; exported to URDF).
-    pub velocity: Real,
-}
-
-impl Default for JointLimits {
-    /// Unlimited: ±∞ everywhere.
-    fn default() -> Self {
-        Self { q_min: -Real::INFINITY, q_max: Real::INFINITY, tau_min: -Real::INFINITY, tau_max: Real::INFINITY, velocity: Real::INFINITY }
-    }
-}
-
-/// A joint: name, kind, placement in the parent body's frame and limits.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Joint {
-    /// Unique joint name (a DOF takes its joint's name).
-    pub name: String,
-    /// Revolute or fixed.
-    pub kind: JointKind,
-    /// Joint frame in the parent body's frame (or in the base frame for a root body).
-    pub parent_from_joint: SpatialTransform,
-    /// Limits (used by revolute joints only).
-    pub limits: JointLimits,
-}
-
-impl Joint {
-    /// A revolute joint about `axis` (normalised by the builder), unlimited.
-    pub fn revolute(name: impl Into<String>, parent_from_joint: SpatialTransform, axis: Vec3) -> Self {
-        Self { name: name.into(), kind: JointKind::Revolute { axis }, parent_from_joint, limits: JointLimits::default() }
-    }
-    /// A fixed joint.
-    pub fn fixed(name: impl Into<String>, parent_from_joint: SpatialTransform) -> Self {
-        Self { name: name.into(), kind: JointKind::Fixed, parent_from_joint, limits: JointLimits::default() }
-    }
-    /// Sets the position limits \[rad\].
-    pub fn with_position_limits(mut self, q_min: Real, q_max: Real) -> Self {
-        self.limits.q_min = q_min;
-        self.limits.q_max = q_max;
-        self
-    }
-    /// Sets the torque limits [N·m].
-    pub fn with_torque_limits(mut self, tau_min: Real, tau_max: Real) -> Self {
-        self.limits.tau_min = tau_min;
-        self.limits.tau_max = tau_max;
-        self
-    }
-    /// Sets the speed limit [rad/s].
-    pub fn with_velocity_limit(mut self, velocity: Real) -> Self {
-        self.limits.velocity = velocity;
-        self
-    }
-}
 
 /// A rigid body with its parent joint.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -119,10 +46,10 @@ pub struct Body {
     pub joint: Joint,
     /// Inertia in the body frame.
     pub inertia: Inertia,
-    /// Index of the joint's DOF in q and v, if revolute.
+    /// Index of the joint's DOF in q and v, if revolute or prismatic.
     pub dof: Option<usize>,
     /// The form of `parent_from_body`'s rotation at every finite q, set by the build: about the
-    /// coordinate axis K for a joint about `±e_K` whose placement has no rotation (then
+    /// coordinate axis K for a revolute joint about `±e_K` whose placement has no rotation (then
     /// `parent_from_body`'s rotation is `Rot(±e_K, q)` itself), general otherwise. A deserialised
     /// body takes the general form, right for any rotation.
     #[serde(skip)]
@@ -133,15 +60,43 @@ pub struct Body {
     pub(crate) massless: bool,
 }
 
-/// An operational frame fixed to a body (a grip point, a joint centre, …).
+/// What a frame stands for. A URDF import makes a [`FrameKind::Link`] frame of every link and a
+/// [`FrameKind::Joint`] frame of every joint (Pinocchio's BODY and JOINT / FIXED_JOINT frames);
+/// names are unique within a kind, so a link and a joint may share one (see [`Model::frame_id`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum FrameKind {
+    /// A point of interest the model's author named (a grip, a joint centre, `<dhm:frame>`).
+    #[default]
+    Operational,
+    /// A URDF link's frame: the link's body frame itself.
+    Link,
+    /// A URDF joint's frame: its child link's body frame, which URDF puts on the joint frame.
+    Joint,
+}
+
+impl FrameKind {
+    /// "operational", "link" or "joint".
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Operational => "operational",
+            Self::Link => "link",
+            Self::Joint => "joint",
+        }
+    }
+}
+
+/// A frame fixed to a body (a grip point, a joint centre, a URDF link or joint, …).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Frame {
-    /// Unique frame name.
+    /// Frame name, unique among the frames of its kind.
     pub name: String,
     /// The body it is fixed to.
     pub body: BodyId,
     /// Its placement in the body frame.
     pub body_from_frame: SpatialTransform,
+    /// What it stands for.
+    #[serde(default)]
+    pub kind: FrameKind,
 }
 
 /// An immutable kinematic tree with inertias, limits and named frames.
@@ -164,7 +119,8 @@ pub struct Model {
     level_order: Vec<usize>,
     body_names: HashMap<String, usize>,
     joint_names: HashMap<String, usize>,
-    frame_names: HashMap<String, usize>,
+    /// The frames of each name, in frame order (at most one per kind).
+    frame_names: HashMap<String, Vec<usize>>,
 }
 
 impl Model {
@@ -172,7 +128,7 @@ impl Model {
     pub fn num_bodies(&self) -> usize {
         self.bodies.len()
     }
-    /// Number of degrees of freedom (nq = nv; all joints are revolute or fixed).
+    /// Number of degrees of freedom (nq = nv; all joints are revolute, prismatic or fixed).
     pub fn nv(&self) -> usize {
         self.dof_body.len()
     }
@@ -250,9 +206,32 @@ impl Model {
     pub fn joint_body(&self, joint_name: &str) -> Result<BodyId, ModelError> {
         self.joint_names.get(joint_name).map(|&i| BodyId(i)).ok_or_else(|| ModelError::UnknownName { kind: "joint", name: joint_name.into() })
     }
-    /// Looks up a frame by name.
+    /// Looks up a frame by name. Where an operational frame shares its name with a link or joint
+    /// frame, the name means the operational frame (the one the model's author named, as in the
+    /// model before a URDF round trip added link frames); a link and a joint of one name, and no
+    /// operational frame, are ambiguous: an error naming both; [`Self::frame_id_of`] picks one.
     pub fn frame_id(&self, name: &str) -> Result<FrameId, ModelError> {
-        self.frame_names.get(name).map(|&i| FrameId(i)).ok_or_else(|| ModelError::UnknownName { kind: "frame", name: name.into() })
+        let unknown = || ModelError::UnknownName { kind: "frame", name: name.into() };
+        let ids = self.frame_names.get(name).ok_or_else(unknown)?;
+        match ids.as_slice() {
+            [] => Err(unknown()),
+            [i] => Ok(FrameId(*i)),
+            _ => match ids.iter().find(|&&i| self.frames[i].kind == FrameKind::Operational) {
+                Some(&i) => Ok(FrameId(i)),
+                None => {
+                    let kinds: Vec<&str> = ids.iter().map(|&i| self.frames[i].kind.as_str()).collect();
+                    Err(ModelError::Invalid {
+                        what: format!("frame '{name}'"),
+                        why: format!("names a {} frame; look it up with its kind", kinds.join(" and a ")),
+                    })
+                }
+            },
+        }
+    }
+    /// Looks up the frame of a kind by name (a URDF link's or joint's frame where both share a name).
+    pub fn frame_id_of(&self, name: &str, kind: FrameKind) -> Result<FrameId, ModelError> {
+        let found = self.frame_names.get(name).and_then(|ids| ids.iter().find(|&&i| self.frames[i].kind == kind));
+        found.map(|&i| FrameId(i)).ok_or_else(|| ModelError::UnknownName { kind: kind_name(kind), name: name.into() })
     }
     /// Lower and upper position limits as vectors.
     pub fn position_limits(&self) -> (crate::math::DVec, crate::math::DVec) {
@@ -270,25 +249,6 @@ impl Model {
             crate::math::DVec::from_iterator(n, (0..n).map(|i| self.dof_limits(i).tau_max)),
         )
     }
-    /// Whether forward dynamics is defined: every DOF moves inertia, i.e. its mass-matrix diagonal
-    /// at the neutral pose is positive (above 1e-12 of the largest). A joint whose subtree has no
-    /// mass or rotational inertia about its axis (a URDF link without `<inertial>`, a point mass
-    /// on the axis) gives ABA a zero pivot: [`crate::algo::aba()`] would return non-finite
-    /// accelerations. Kinematics (FK, Jacobians, IK) needs no inertia. Built-in human models pass.
-    pub fn check_dynamics(&self) -> Result<(), crate::error::ModelError> {
-        let mut data = crate::model::Data::new(self);
-        let invalid = |what: String, why: String| crate::error::ModelError::Invalid { what, why };
-        let m = crate::algo::crba(self, &mut data, &self.neutral()).map_err(|e| invalid("the mass matrix".into(), e.to_string()))?;
-        let largest = m.diagonal().iter().fold(0.0f64, |a, d| a.max(d.abs()));
-        match self.dof_names().zip(m.diagonal().iter()).find(|(_, d)| d.is_nan() || **d <= 1e-12 * largest) {
-            Some((dof, d)) => Err(invalid(
-                format!("joint DOF '{dof}'"),
-                format!("moves no inertia (mass-matrix diagonal {d:e} kg m² at the neutral pose), so forward dynamics divides by zero"),
-            )),
-            None => Ok(()),
-        }
-    }
-
     /// The neutral configuration: zero, clamped into the position limits.
     pub fn neutral(&self) -> crate::math::DVec {
         let n = self.nv();
@@ -329,6 +289,15 @@ impl Model {
     }
 }
 
+/// The name of a frame kind in an error ("frame", "link frame", "joint frame").
+fn kind_name(kind: FrameKind) -> &'static str {
+    match kind {
+        FrameKind::Operational => "frame",
+        FrameKind::Link => "link frame",
+        FrameKind::Joint => "joint frame",
+    }
+}
+
 /// Builds a [`Model`] body by body; `build` validates it.
 #[derive(Clone, Debug, Default)]
 pub struct ModelBuilder {
@@ -355,10 +324,20 @@ impl ModelBuilder {
     }
     /// Adds an operational frame fixed to `body`.
     pub fn add_frame(&mut self, name: impl Into<String>, body: BodyId, body_from_frame: SpatialTransform) -> Result<FrameId, ModelError> {
+        self.add_frame_of_kind(name, FrameKind::Operational, body, body_from_frame)
+    }
+    /// Adds a frame of `kind` fixed to `body` (names are unique within a kind).
+    pub fn add_frame_of_kind(
+        &mut self,
+        name: impl Into<String>,
+        kind: FrameKind,
+        body: BodyId,
+        body_from_frame: SpatialTransform,
+    ) -> Result<FrameId, ModelError> {
         if body.0 >= self.bodies.len() {
             return Err(ModelError::IndexOutOfRange { kind: "body", index: body.0, len: self.bodies.len() });
         }
-        self.frames.push(Frame { name: name.into(), body, body_from_frame });
+        self.frames.push(Frame { name: name.into(), body, body_from_frame, kind });
         Ok(FrameId(self.frames.len() - 1))
     }
     /// Looks up a body added so far.
@@ -416,7 +395,7 @@ impl ModelBuilder {
             if (r.transpose() * r - crate::math::Mat3::identity()).abs().max() > 1e-6 || r.determinant() < 0.0 {
                 return Err(ModelError::Invalid { what: format!("joint '{jn}' placement"), why: "rotation is not orthonormal with det +1".into() });
             }
-            if let JointKind::Revolute { axis } = &mut b.joint.kind {
+            if let JointKind::Revolute { axis } | JointKind::Prismatic { axis } = &mut b.joint.kind {
                 let norm = axis.norm();
                 if !norm.is_finite() || norm < 1e-9 {
                     return Err(ModelError::Invalid { what: format!("joint '{jn}' axis"), why: format!("must be a non-zero finite vector, got {axis:?}") });
@@ -441,21 +420,22 @@ impl ModelBuilder {
                 b.dof = Some(dof_body.len());
                 dof_body.push(BodyId(i));
             }
-            b.rotation = if b.joint.parent_from_joint.rotation == Mat3::identity() {
-                rotation_form(joint_axis(&b.joint.kind), &Mat3::identity())
-            } else {
-                JointRotation::General
+            b.rotation = match &b.joint.kind {
+                JointKind::Revolute { axis } if b.joint.parent_from_joint.rotation == Mat3::identity() => JointRotation::of_axis(axis),
+                _ => JointRotation::General,
             };
             b.massless = b.inertia.is_massless();
         }
-        let mut frame_names = HashMap::new();
+        let mut frame_names: HashMap<String, Vec<usize>> = HashMap::new();
         for (i, f) in frames.iter().enumerate() {
             if !f.body_from_frame.is_finite() {
                 return Err(ModelError::Invalid { what: format!("frame '{}' placement", f.name), why: "non-finite".into() });
             }
-            if frame_names.insert(f.name.clone(), i).is_some() {
-                return Err(ModelError::DuplicateName { kind: "frame", name: f.name.clone() });
+            let same = frame_names.entry(f.name.clone()).or_default();
+            if same.iter().any(|&k| frames[k].kind == f.kind) {
+                return Err(ModelError::DuplicateName { kind: kind_name(f.kind), name: f.name.clone() });
             }
+            same.push(i);
         }
         let mut children_ids = vec![Vec::new(); n];
         for (i, b) in bodies.iter().enumerate() {
