@@ -45,6 +45,7 @@ pub use rapier3d_f64;
 
 use crate::cockpit::{FrameMotion, Grip, GripWrench};
 use crate::coupling::{Coupling, GripLink, Host};
+use dhm_core::error::{check_dt, check_finite, InvalidInput, NonFiniteError};
 use dhm_core::spatial::{Force, Inertia, Motion, SpatialTransform};
 use dhm_core::{ExternalWrench, FrameKey, Human, HumanError, HumanOutputs, SeatMotion};
 use nalgebra::{Isometry3, Matrix3, Vector3};
@@ -64,14 +65,13 @@ pub enum RapierError {
         /// Its handle.
         handle: RigidBodyHandle,
     },
-    /// A pose or point is not finite.
-    #[error("{what} is not finite: {value}")]
-    NonFinite {
-        /// What.
-        what: String,
-        /// The offending value.
-        value: String,
-    },
+    /// A pose, point or gravity is not finite (a pose's entries: translation, then the
+    /// rotation quaternion [x, y, z, w]).
+    #[error(transparent)]
+    NonFinite(#[from] NonFiniteError),
+    /// An argument out of range (`dt`).
+    #[error(transparent)]
+    InvalidInput(#[from] InvalidInput),
     /// A handle index out of range.
     #[error("handle {index}: the coupling has {len} handle(s)")]
     Handle {
@@ -95,11 +95,7 @@ pub struct RapierHandle {
 }
 
 fn finite_iso(what: &str, x: &Isometry3<f64>) -> Result<(), RapierError> {
-    if x.translation.vector.iter().chain(x.rotation.coords.iter()).all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(RapierError::NonFinite { what: what.into(), value: format!("{x:?}") })
-    }
+    Ok(check_finite(what.to_string(), x.translation.vector.iter().chain(x.rotation.coords.iter()))?)
 }
 
 /// The body of `h`, or an error naming it (`what`, built only when it is missing).
@@ -290,9 +286,7 @@ impl RapierCoupling {
         gravity: Vector3<f64>,
     ) -> Result<Self, RapierError> {
         finite_iso("seat pose body_from_seat", &body_from_seat)?;
-        if !gravity.iter().all(|g| g.is_finite()) {
-            return Err(RapierError::NonFinite { what: "gravity".into(), value: format!("{gravity:?}") });
-        }
+        check_finite("gravity", gravity.iter())?;
         body(bodies, seat_body, || "seat".into())?;
         // The composite inertia of the body in its current posture, seat frame.
         let mut rigid_load = Inertia::zero();
@@ -420,9 +414,7 @@ impl RapierCoupling {
         targets: [Option<SpatialTransform>; 4],
         wrenches: &[ExternalWrench],
     ) -> Result<&'h HumanOutputs, RapierError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(RapierError::Human(HumanError::Param { key: "dt", why: format!("must be finite and > 0, got {dt}") }));
-        }
+        check_dt(dt)?;
         self.side.check(bodies)?;
         let (seat, velocity) = self.side.seat_motion(bodies, dt)?;
         let mut host = RapierHost { bodies, side: &mut self.side, seat };

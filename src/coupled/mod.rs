@@ -110,6 +110,15 @@ pub enum CoupledError {
         /// What went wrong.
         source: Box<CoupledError>,
     },
+    /// A table of human parameters (the pilot's overrides) is malformed: the key and the
+    /// human's error.
+    #[error("{key}: {source}")]
+    Overrides {
+        /// The key.
+        key: &'static str,
+        /// What the human rejected.
+        source: HumanError,
+    },
     /// A parameter is out of range.
     #[error("{key}: {why}")]
     Invalid {
@@ -255,7 +264,7 @@ fn interpolate(from: &SpatialTransform, to: &SpatialTransform, a: f64) -> Spatia
 }
 
 fn dim_err(e: dhm_core::DimError) -> CoupledError {
-    CoupledError::Human(HumanError::Dim { what: e.what, expected: e.expected, got: e.got })
+    CoupledError::Human(e.into())
 }
 
 fn iso_to_st(iso: &Isometry3<f64>) -> SpatialTransform {
@@ -277,13 +286,8 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
     }
     table.insert("reaction_time_s".into(), toml::Value::Float(condition.reaction_time_s));
     table.insert("strength".into(), toml::Value::Float(condition.strength_factor));
-    let params = ControlParams::from_table(&table).map_err(|e| CoupledError::Invalid { key: "pilot.overrides".into(), why: e.to_string() })?;
-    let ik = if data.ik.is_empty() {
-        IkSettings::default()
-    } else {
-        let text = toml::to_string(&data.ik).map_err(|e| CoupledError::Invalid { key: "body file [ik]".into(), why: e.to_string() })?;
-        IkSettings::from_toml_str(&text).map_err(|e| CoupledError::Invalid { key: "body file [ik]".into(), why: e.to_string() })?
-    };
+    let params = ControlParams::from_table(&table).map_err(|source| CoupledError::Overrides { key: "pilot.overrides", source })?;
+    let ik = if data.ik.is_empty() { IkSettings::default() } else { IkSettings::from_table(&data.ik).map_err(HumanError::IkSettings)? };
     let mut human = Human::new(hm, params, ik)?;
     human.set_ik_every(u64::from(scenario.ik_every_n_steps));
     human.set_integrator(scenario.integrator);

@@ -1,5 +1,6 @@
 //! Error types. Numerical outcomes (an IK that does not converge) are statuses, not errors.
 
+use std::borrow::Cow;
 use thiserror::Error;
 
 /// A vector or matrix of the wrong size was passed to an algorithm.
@@ -64,34 +65,83 @@ pub enum ModelError {
     /// A malformed TOML data file.
     #[error("malformed body data file: {0}")]
     Toml(#[from] toml::de::Error),
-    /// A malformed URDF file.
-    #[error("URDF: {0}")]
-    Urdf(String),
+    /// A malformed URDF file: the URDF error (its element and line) as the source.
+    #[error("{0}")]
+    Urdf(#[from] crate::urdf::UrdfError),
     /// Reading a file failed.
     #[error("reading '{path}': {source}")]
     Io {
         /// The path.
         path: String,
         /// The error.
+        #[source]
         source: std::io::Error,
     },
 }
 
-/// A non-finite number where a finite one is required.
+/// A non-finite number (NaN or ±∞) where a finite one is required: the one error every dhm-core
+/// error wraps for it.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("non-finite value in {what} at index {index}")]
+#[error("non-finite value in {quantity} at index {index}{}", entry_suffix(entry))]
 pub struct NonFiniteError {
-    /// The quantity.
-    pub what: &'static str,
-    /// The first offending index.
+    /// The quantity (an argument, an input or the state), e.g. `seat specific force`.
+    pub quantity: Cow<'static, str>,
+    /// The first offending index within it.
     pub index: usize,
+    /// What that index is, where the quantity has named entries (e.g. `joint 'r_elbow_flex'`).
+    pub entry: Option<String>,
+}
+
+fn entry_suffix(entry: &Option<String>) -> String {
+    entry.as_ref().map(|e| format!(" ({e})")).unwrap_or_default()
+}
+
+impl NonFiniteError {
+    /// The error for entry `index` of `quantity`.
+    pub fn new(quantity: impl Into<Cow<'static, str>>, index: usize) -> Self {
+        Self { quantity: quantity.into(), index, entry: None }
+    }
+
+    /// The same error naming what its index is.
+    #[must_use]
+    pub fn entry(mut self, entry: impl Into<String>) -> Self {
+        self.entry = Some(entry.into());
+        self
+    }
 }
 
 /// Returns an error naming the first non-finite entry of `x`.
-pub fn check_finite<'a>(what: &'static str, x: impl IntoIterator<Item = &'a f64>) -> Result<(), NonFiniteError> {
+pub fn check_finite<'a>(quantity: impl Into<Cow<'static, str>>, x: impl IntoIterator<Item = &'a f64>) -> Result<(), NonFiniteError> {
     match x.into_iter().position(|v| !v.is_finite()) {
-        Some(index) => Err(NonFiniteError { what, index }),
+        Some(index) => Err(NonFiniteError::new(quantity, index)),
         None => Ok(()),
+    }
+}
+
+/// An argument outside what the function accepts (a time step that is not positive, a count
+/// of zero, a bound the other way round), naming the argument and why.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("invalid argument '{argument}': {why}")]
+pub struct InvalidInput {
+    /// The argument, e.g. `dt`.
+    pub argument: Cow<'static, str>,
+    /// What is wrong with it, with the value received.
+    pub why: String,
+}
+
+impl InvalidInput {
+    /// The error for `argument`.
+    pub fn new(argument: impl Into<Cow<'static, str>>, why: impl Into<String>) -> Self {
+        Self { argument: argument.into(), why: why.into() }
+    }
+}
+
+/// Checks a time step: finite and > 0.
+pub fn check_dt(dt: f64) -> Result<(), InvalidInput> {
+    if dt.is_finite() && dt > 0.0 {
+        Ok(())
+    } else {
+        Err(InvalidInput::new("dt", format!("the time step must be finite and > 0 s, got {dt}")))
     }
 }
 
@@ -101,14 +151,7 @@ pub enum StateError {
     /// Wrong length.
     #[error(transparent)]
     Dim(#[from] DimError),
-    /// A NaN or infinite entry.
-    #[error("non-finite value in {what} at index {index} (joint '{joint}')")]
-    NonFinite {
-        /// "q" or "v".
-        what: &'static str,
-        /// The entry.
-        index: usize,
-        /// Its joint's name.
-        joint: String,
-    },
+    /// A NaN or infinite entry (its entry names the joint).
+    #[error(transparent)]
+    NonFinite(#[from] NonFiniteError),
 }

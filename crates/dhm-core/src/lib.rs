@@ -26,7 +26,7 @@ pub mod urdf;
 
 pub use anthropometry::{BodyData, HumanModel, Limb, LimbChain, Sex, Subject, TorsoDims};
 pub use control::ControlParams;
-pub use error::{DimError, ModelError, NonFiniteError, StateError};
+pub use error::{DimError, InvalidInput, ModelError, NonFiniteError, StateError};
 pub use human::{ExternalWrench, FrameKey, Human, HumanError, HumanOutputs, HumanState, Integrator, LimbOutputs, SeatMotion, StepInputs};
 pub use ik::{IkError, IkResult, IkSettings, IkStatus, IkTarget, LimbIk, TorsoPrism};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, FrameKind, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};

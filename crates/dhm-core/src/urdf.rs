@@ -73,7 +73,7 @@ pub const DHM_NS: &str = "https://github.com/dhm-rs/dhm/urdf";
 pub enum UrdfError {
     /// Not well-formed XML.
     #[error("URDF: malformed XML: {0}")]
-    Xml(String),
+    Xml(#[from] roxmltree::Error),
     /// Well-formed XML but not a valid URDF (a missing attribute, a bad number, an undefined link).
     #[error("URDF: {what} (line {line}): {why}")]
     Malformed {
@@ -94,9 +94,10 @@ pub enum UrdfError {
         /// 1-based line.
         line: u32,
     },
-    /// The URDF describes a tree that the model builder rejects (e.g. a zero axis).
+    /// The URDF describes a tree that the model builder rejects (e.g. a zero axis); boxed, as a
+    /// model error may hold a URDF error.
     #[error("URDF: {0}")]
-    Model(#[from] ModelError),
+    Model(#[source] Box<ModelError>),
     /// Reading the file failed.
     #[error("reading '{path}': {source}")]
     Io {
@@ -107,12 +108,9 @@ pub enum UrdfError {
     },
 }
 
-impl From<UrdfError> for ModelError {
-    fn from(e: UrdfError) -> Self {
-        match e {
-            UrdfError::Model(m) => m,
-            other => ModelError::Urdf(other.to_string()),
-        }
+impl From<ModelError> for UrdfError {
+    fn from(e: ModelError) -> Self {
+        UrdfError::Model(Box::new(e))
     }
 }
 
@@ -307,7 +305,7 @@ struct UJoint<'a, 'i> {
 
 /// Parses a URDF (see the module doc for the mapping and the report).
 pub fn from_urdf_str(xml: &str) -> Result<UrdfImport, UrdfError> {
-    let doc = roxmltree::Document::parse(xml).map_err(|e| UrdfError::Xml(e.to_string()))?;
+    let doc = roxmltree::Document::parse(xml)?;
     let cx = Ctx { doc: &doc };
     let robot = doc.root_element();
     if robot.tag_name().name() != "robot" {

@@ -303,6 +303,39 @@ fn the_feed_forward_compensates_the_wrench_it_senses() {
 }
 
 #[test]
+fn a_nan_seat_acceleration_names_the_quantity_and_index_and_a_bad_dt_names_dt() {
+    let mut h = human(ControlParams::default());
+    let before = h.state().clone();
+    let mut seat = SeatMotion::at_rest(G);
+    seat.angular_acceleration.y = f64::NAN;
+    match h.step(DT, &StepInputs::new(seat)).unwrap_err() {
+        HumanError::NonFinite(e) => {
+            assert_eq!((e.quantity.as_ref(), e.index, &e.entry), ("seat angular acceleration", 1, &None), "{e}");
+            assert_eq!(e.to_string(), "non-finite value in seat angular acceleration at index 1");
+        }
+        e => panic!("not a non-finite error: {e:?}"),
+    }
+    for dt in [0.0, -DT, f64::NAN, f64::INFINITY] {
+        match h.step(dt, &StepInputs::new(SeatMotion::at_rest(G))).unwrap_err() {
+            HumanError::InvalidInput(e) => {
+                assert_eq!(e.argument, "dt", "{e}");
+                assert!(e.to_string().starts_with("invalid argument 'dt'") && e.to_string().ends_with(&format!("got {dt}")), "{e}");
+            }
+            e => panic!("dt = {dt}: not an invalid-input error: {e:?}"),
+        }
+    }
+    assert_eq!(h.state(), &before);
+    // A state entry is named beside its index.
+    let mut bad = before.clone();
+    let i = bad.x.len() / 2;
+    bad.x[i] = f64::NEG_INFINITY;
+    match h.set_state(bad).unwrap_err() {
+        HumanError::NonFinite(e) => assert_eq!((e.quantity.as_ref(), e.index, e.entry), ("state.x", i, Some(h.state_name(i)))),
+        e => panic!("not a non-finite error: {e:?}"),
+    }
+}
+
+#[test]
 fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     let mut h = human(ControlParams::default());
     let mut seat = SeatMotion::at_rest(G);

@@ -154,6 +154,22 @@ fn import_report_lists_what_is_dropped() {
     assert_eq!((l.q_min, l.q_max, l.tau_min, l.tau_max, l.velocity), (-1.0, 1.0, -10.0, 10.0, 2.0));
 }
 
+#[test]
+fn a_urdf_error_stays_the_typed_source_of_the_model_error() {
+    use std::error::Error as _;
+    let xml = "<robot><link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/><axis xyz=\"1 x 0\"/></joint></robot>";
+    let e = dhm_core::ModelError::from(err(xml));
+    let source = e.source().and_then(|s| s.downcast_ref::<UrdfError>()).unwrap_or_else(|| panic!("no typed source: {e:?}"));
+    assert!(matches!(source, UrdfError::Malformed { line: 2, what, .. } if what.contains("joint 'j'")), "{source:?}");
+    // The message is the URDF error's, said once.
+    assert_eq!(e.to_string(), source.to_string());
+    assert_eq!(e.to_string().matches("URDF").count(), 1, "{e}");
+    // Not well-formed XML keeps the parser's error, with its position, as the source.
+    let e = err("<robot>\n<link name=\"a\"></robot>");
+    let xml_error = e.source().and_then(|s| s.downcast_ref::<roxmltree::Error>()).unwrap_or_else(|| panic!("{e:?}"));
+    assert_eq!(xml_error.pos().row, 2, "{xml_error}");
+}
+
 fn err(xml: &str) -> UrdfError {
     match from_urdf_str(xml) {
         Ok(_) => panic!("accepted bad URDF"),

@@ -57,7 +57,7 @@ fn ik_kind(e: &IkError) -> Kind {
     match e {
         IkError::Qp(_) => Kind::Simulation,
         IkError::Dim(_) => Kind::Shape,
-        IkError::NonFinite { .. } => Kind::NonFinite,
+        IkError::NonFinite(_) => Kind::NonFinite,
         IkError::UnknownFrame { .. } => Kind::OutOfRange,
         _ => Kind::Data,
     }
@@ -67,9 +67,9 @@ fn human_kind(e: &HumanError) -> Kind {
     match e {
         HumanError::Model(m) => model_kind(m),
         HumanError::Ik { source, .. } | HumanError::IkSettings(source) => ik_kind(source),
-        HumanError::NonFinite { .. } => Kind::NonFinite,
-        HumanError::Dim { .. } => Kind::Shape,
-        HumanError::Param { .. } | HumanError::Toml(_) => Kind::Data,
+        HumanError::NonFinite(_) => Kind::NonFinite,
+        HumanError::Dim(_) => Kind::Shape,
+        HumanError::Param { .. } | HumanError::Toml(_) | HumanError::InvalidInput(_) => Kind::Data,
     }
 }
 
@@ -92,7 +92,7 @@ fn coupled_kind(e: &CoupledError) -> Kind {
     match e {
         CoupledError::Scenario(s) => scenario_kind(s),
         CoupledError::Aircraft(a) => aircraft_kind(a),
-        CoupledError::Human(h) => human_kind(h),
+        CoupledError::Human(h) | CoupledError::Overrides { source: h, .. } => human_kind(h),
         CoupledError::Model(m) => model_kind(m),
         CoupledError::Cockpit(_) | CoupledError::Invalid { .. } => Kind::Data,
         CoupledError::Record(_) => Kind::Simulation,

@@ -15,10 +15,6 @@ use crate::math::{DVec, Real, Vec3, Vec7};
 use crate::model::BaseMotion;
 use crate::spatial::Force;
 
-fn dim(e: crate::DimError) -> HumanError {
-    HumanError::Dim { what: e.what, expected: e.expected, got: e.got }
-}
-
 impl Human {
     /// The built-in 50th-percentile male with the control and IK parameters of its data file.
     pub fn builtin() -> Result<Self, HumanError> {
@@ -44,12 +40,12 @@ impl Human {
         let mut data = model.make_data();
         let q0 = hm.q_rest.clone();
         // Effective inertias in the rest posture, for the default gains.
-        let m_full = algo::crba(model, &mut data, &q0).map_err(dim)?.clone();
+        let m_full = algo::crba(model, &mut data, &q0)?.clone();
         let (lo, hi) = model.torque_limits();
         let (tau_lo, tau_hi) = (lo * params.strength, hi * params.strength);
         // The torso prism: the shoulder distance measured on the model, the other dimensions
         // from the subject's data.
-        algo::forward_kinematics(model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &DVec::zeros(nv)).map_err(dim)?;
+        algo::forward_kinematics(model, &mut data, &BaseMotion::fixed(Vec3::zeros()), &DVec::zeros(nv))?;
         algo::update_frame_placements(model, &mut data);
         let shoulder = |n: &str| model.frame_id(n).map(|f| data.world_from_frame[f.0].translation);
         let shoulder_distance = (shoulder("r_shoulder")? - shoulder("l_shoulder")?).norm();
@@ -131,7 +127,7 @@ impl Human {
 /// parameters give the joint's value; Q_P, Q_D in the same proportion (paper eq. (10)).
 fn limb_gains<'a>(params: &ControlParams, limb_model: &crate::Model, q7: &[f64; 7], dof_name: impl Fn(usize) -> &'a String) -> Result<LimbGains, HumanError> {
     let mut limb_data = limb_model.make_data();
-    let m_limb = algo::crba(limb_model, &mut limb_data, &DVec::from_column_slice(q7)).map_err(dim)?;
+    let m_limb = algo::crba(limb_model, &mut limb_data, &DVec::from_column_slice(q7))?;
     let w = params.natural_frequency_rad_s;
     let inertia = Vec7::from_fn(|j, _| m_limb[(j, j)].max(params.min_inertia_kg_m2));
     let mut k = inertia * (w * w);
@@ -160,7 +156,7 @@ fn limb_gains<'a>(params: &ControlParams, limb_model: &crate::Model, q7: &[f64; 
 impl ControlParams {
     /// Reads the `[control]` table of a body data file (empty table → defaults).
     pub fn from_table(t: &toml::Table) -> Result<Self, HumanError> {
-        let p: ControlParams = toml::Value::Table(t.clone()).try_into().map_err(|e: toml::de::Error| HumanError::Toml(e.to_string()))?;
+        let p: ControlParams = toml::Value::Table(t.clone()).try_into()?;
         p.validate().map_err(|(key, why)| HumanError::Param { key, why })?;
         Ok(p)
     }

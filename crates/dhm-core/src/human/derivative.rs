@@ -24,10 +24,6 @@ fn lanes(x: &DVec, n: usize) -> &[Real] {
     &x.as_slice()[..n]
 }
 
-fn dim(e: crate::DimError) -> HumanError {
-    HumanError::Dim { what: e.what, expected: e.expected, got: e.got }
-}
-
 impl Human {
     /// ẋ = f(x, inputs); returns the wrench the body exerts on the seat (seat axes, about the
     /// seat origin). At the first stage, fills the outputs.
@@ -66,9 +62,9 @@ impl Human {
                 std::mem::swap(&mut self.data.parent_from_body, &mut self.kin.parent_from_body);
                 std::mem::swap(&mut self.data.world_from_body, &mut self.kin.world_from_body);
                 self.kin_q.fill(Real::NAN);
-                algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros).map_err(dim)?;
+                algo::kinematics::forward_kinematics_acc_on_poses(model, &mut self.data, &inp.seat, v, &self.zeros)?;
             } else {
-                algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros).map_err(dim)?;
+                algo::forward_kinematics_acc(model, &mut self.data, &inp.seat, q, v, &self.zeros)?;
             }
             // External wrenches into body frames.
             for f in self.fext_full.iter_mut() {
@@ -120,8 +116,7 @@ impl Human {
         // posture instead of a whole-body RNEA per stage.
         // Only the arms' reference posture changes in a step: the update recomputes what they move.
         if self.ref_inertia_q.as_slice() != self.q_ref_full.as_slice() {
-            algo::composite::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)
-                .map_err(dim)?;
+            algo::composite::composite_inertias_since(model, &mut self.data_ref, &SpatialTransform::identity(), &self.q_ref_full, &self.ref_inertia_q)?;
             self.ref_inertia_q.as_mut_slice().copy_from_slice(self.q_ref_full.as_slice());
         }
         for (k, &d) in self.posture_dofs.iter().enumerate() {
@@ -174,7 +169,7 @@ impl Human {
             &self.data.ddq
         } else {
             // ABA on the stage's kinematics, computed above at the same (q, v) and seat motion.
-            algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full)).map_err(dim)?
+            algo::aba::aba_after_kinematics(model, &mut self.data, &inp.seat, v, &self.tau_total, Some(&self.fext_full))?
         };
         self.tau_aba.as_mut_slice().copy_from_slice(self.tau_total.as_slice());
         xd.as_mut_slice()[nv..2 * nv].copy_from_slice(ddq.as_slice());

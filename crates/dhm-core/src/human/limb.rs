@@ -196,7 +196,6 @@ impl LimbCtl {
         hold: LimbHold,
         out: Option<(&mut HumanOutputs, usize)>,
     ) -> Result<(), HumanError> {
-        let dim = |e: crate::DimError| HumanError::Dim { what: e.what, expected: e.expected, got: e.got };
         let b = self.block;
         // Measured inputs: limb base motion and the wrench at the tip point, into the PT1 filters.
         let measured = (hold != LimbHold::Inputs).then(|| self.measure(env, x));
@@ -249,11 +248,11 @@ impl LimbCtl {
                         self.sub_data.parent_from_body.copy_from_slice(&ik.parent_from_body);
                         self.sub_data.world_from_body.copy_from_slice(&ik.world_from_body);
                     }
-                    None => algo::forward_kinematics(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7).map_err(dim)?,
+                    None => algo::forward_kinematics(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.q7)?,
                 }
                 self.posed_at.copy_from(&self.q7);
             }
-            algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7)).map_err(dim)?;
+            algo::rnea::rnea_forward_on_poses(&self.sub.model, &mut self.sub_data, &base_at_identity, &self.v7, Some(&self.a7))?;
             let base_from_tip_body_ref = self.sub_data.world_from_body[self.tip_body_sub.0];
             let tip_ref = base_from_tip_body_ref.transform_point(&self.tip_in_body.translation);
             let w_about_base = Force::new(w_f.angular + tip_ref.cross(&w_f.linear), w_f.linear);

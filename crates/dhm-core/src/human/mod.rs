@@ -65,7 +65,7 @@ pub use outputs::{HumanOutputs, LimbOutputs};
 use crate::algo;
 use crate::anthropometry::{HumanModel, Limb};
 use crate::control::{ControlParams, LimbGains};
-use crate::error::ModelError;
+use crate::error::{check_dt, check_finite, DimError, InvalidInput, ModelError, NonFiniteError};
 use crate::ik::IkError;
 use crate::math::{DVec, Real, Vec3};
 use crate::model::{BaseMotion, Data, Model};
@@ -104,25 +104,16 @@ pub enum HumanError {
     },
     /// A `[control]` table could not be read.
     #[error("[control] table: {0}")]
-    Toml(String),
-    /// A non-finite number in an input or the state.
-    #[error("non-finite value in {what} at index {index}")]
-    NonFinite {
-        /// The quantity.
-        what: String,
-        /// The index within it.
-        index: usize,
-    },
+    Toml(#[from] toml::de::Error),
+    /// A non-finite number in an input or the state (its entry names the state entry).
+    #[error(transparent)]
+    NonFinite(#[from] NonFiniteError),
+    /// An argument out of range (`dt`, a target that is not a rotation).
+    #[error(transparent)]
+    InvalidInput(#[from] InvalidInput),
     /// A state of the wrong size or for another model.
-    #[error("{what}: expected length {expected}, got {got}")]
-    Dim {
-        /// What has the wrong length.
-        what: &'static str,
-        /// Expected length.
-        expected: usize,
-        /// Received length.
-        got: usize,
-    },
+    #[error(transparent)]
+    Dim(#[from] DimError),
 }
 
 /// The integrated state of a [`Human`]: what is saved and restored. Restoring it reproduces a
@@ -241,13 +232,13 @@ impl Human {
     /// Restores a saved state.
     pub fn set_state(&mut self, state: HumanState) -> Result<(), HumanError> {
         if state.x.len() != self.layout.len {
-            return Err(HumanError::Dim { what: "state.x", expected: self.layout.len, got: state.x.len() });
+            return Err(DimError { what: "state.x", expected: self.layout.len, got: state.x.len() }.into());
         }
         if state.q_ik.len() != self.layout.nv {
-            return Err(HumanError::Dim { what: "state.q_ik", expected: self.layout.nv, got: state.q_ik.len() });
+            return Err(DimError { what: "state.q_ik", expected: self.layout.nv, got: state.q_ik.len() }.into());
         }
         if let Some(i) = state.x.iter().position(|v| !v.is_finite()) {
-            return Err(HumanError::NonFinite { what: format!("state.x ({})", self.state_name(i)), index: i });
+            return Err(NonFiniteError::new("state.x", i).entry(self.state_name(i)).into());
         }
         for l in &mut self.limbs {
             let q7: [Real; 7] = std::array::from_fn(|j| state.q_ik[l.chain.dofs[j]]);
@@ -315,37 +306,30 @@ impl Human {
 
     /// Checks a step's inputs: every number finite, targets proper rotations, frames in the model.
     fn check_inputs(&self, dt: Real, inputs: &StepInputs<'_>) -> Result<(), HumanError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(HumanError::Param { key: "dt", why: format!("must be finite and > 0, got {dt}") });
-        }
+        check_dt(dt)?;
         if let Some((what, index)) = inputs.seat.first_non_finite() {
-            return Err(HumanError::NonFinite { what: what.into(), index });
+            return Err(NonFiniteError::new(what, index).into());
         }
         for (t, limb) in inputs.targets.iter().zip(Limb::ALL) {
             if let Some(t) = t {
-                if let Some(index) = t.rotation.iter().chain(t.translation.iter()).position(|x| !x.is_finite()) {
-                    // Entries 0..9: the rotation, column-major; 9..12: the translation.
-                    return Err(HumanError::NonFinite { what: format!("target of {limb:?} (rotation column-major, then translation)"), index });
-                }
+                // Entries 0..9: the rotation, column-major; 9..12: the translation.
+                check_finite(format!("target of {limb:?} (rotation column-major, then translation)"), t.rotation.iter().chain(t.translation.iter()))?;
                 let r = &t.rotation;
                 let err = (r.transpose() * r - crate::math::Mat3::identity()).amax();
                 if err > 1e-6 || r.determinant() < 0.0 {
-                    return Err(HumanError::Param {
-                        key: "target",
-                        why: format!("the rotation of {limb:?}'s target is not a proper rotation (|RᵀR − I| = {err:e})"),
-                    });
+                    let why = format!("the rotation of {limb:?}'s target is not a proper rotation (|RᵀR − I| = {err:e})");
+                    return Err(InvalidInput::new("targets", why).into());
                 }
             }
         }
         for (k, w) in inputs.wrenches.iter().enumerate() {
             w.frame.frame_id(&self.hm.model)?;
-            if !w.wrench.to_vec6().iter().all(|v| v.is_finite()) {
-                return Err(HumanError::NonFinite { what: "external wrench".into(), index: k });
-            }
+            // The wrench's number in the quantity, its entry ([moment; force]) as the index.
+            check_finite(format!("external wrench {k}"), w.wrench.to_vec6().iter())?;
         }
         for (w, limb) in inputs.sensed.iter().zip(Limb::ALL) {
-            if let Some(index) = w.and_then(|w| w.to_vec6().iter().position(|v| !v.is_finite())) {
-                return Err(HumanError::NonFinite { what: format!("sensed tip wrench of {limb:?}"), index });
+            if let Some(w) = w {
+                check_finite(format!("sensed tip wrench of {limb:?}"), w.to_vec6().iter())?;
             }
         }
         Ok(())
@@ -396,7 +380,8 @@ impl Human {
                     Some(i) => {
                         // Leave the state as it was before the step, so that it can be inspected or saved.
                         x.copy_from(x0);
-                        Err(HumanError::NonFinite { what: format!("state ({})", self.layout.name(i, |d| self.hm.model.dof_joint(d).name.clone())), index: i })
+                        let entry = self.layout.name(i, |d| self.hm.model.dof_joint(d).name.clone());
+                        Err(NonFiniteError::new("state", i).entry(entry).into())
                     }
                     None => Ok(reaction),
                 }

@@ -59,7 +59,7 @@ pub use types::{IkError, IkResult, IkStatus, IkTarget, IterationQp, MAX_TARGET_D
 
 use crate::algo::forward_kinematics;
 use crate::anthropometry::Limb;
-use crate::error::DimError;
+use crate::error::{DimError, NonFiniteError};
 use crate::math::{DVec, Real, UnitQuat, Vec3};
 use crate::model::{BaseMotion, BodyId, Data, FrameId, JointKind, Model};
 use crate::spatial::{Motion, SpatialTransform};
@@ -282,9 +282,7 @@ impl LimbIk {
 
     fn checked_q(&self, q: &[Real]) -> Result<Vec7, IkError> {
         crate::error::check_len("q_start", 7, q.len())?;
-        if let Some(index) = q.iter().position(|v| !v.is_finite()) {
-            return Err(IkError::NonFinite { what: "q_start", index });
-        }
+        crate::error::check_finite("q_start", q)?;
         Ok(Vec7::from_column_slice(q).sup(&self.q_min).inf(&self.q_max))
     }
 
@@ -337,16 +335,12 @@ impl LimbIk {
     }
 
     fn validate_target(&self, t: &IkTarget) -> Result<(Vec3, UnitQuat), IkError> {
-        if let Some(index) = t.position.iter().position(|v| !v.is_finite()) {
-            return Err(IkError::NonFinite { what: "target position", index });
-        }
+        crate::error::check_finite("target position", t.position.iter())?;
         let distance = t.position.amax();
         if distance > MAX_TARGET_DISTANCE_M {
             return Err(IkError::TargetTooFar { distance, limit: MAX_TARGET_DISTANCE_M });
         }
-        if let Some(index) = t.orientation.coords.iter().position(|v| !v.is_finite()) {
-            return Err(IkError::NonFinite { what: "target orientation [x, y, z, w]", index });
-        }
+        crate::error::check_finite("target orientation [x, y, z, w]", t.orientation.coords.iter())?;
         let norm = t.orientation.norm();
         let tolerance = self.settings.quaternion_norm_tolerance;
         if (norm - 1.0).abs() > tolerance {
@@ -642,7 +636,7 @@ impl LimbIk {
     /// `world_from_base` (e.g. [`SubModel::base_motion`](crate::SubModel::base_motion)`.world_from_base`).
     pub fn solve_in_world(&mut self, world_from_base: &SpatialTransform, target_in_world: &IkTarget, q_start: Option<&[Real]>) -> Result<IkResult, IkError> {
         if !world_from_base.is_finite() {
-            return Err(IkError::NonFinite { what: "world_from_base", index: 0 });
+            return Err(NonFiniteError::new("world_from_base", 0).into());
         }
         let (p, r) = self.validate_target(target_in_world)?;
         let base_from_world = world_from_base.inverse();

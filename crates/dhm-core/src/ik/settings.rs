@@ -3,6 +3,7 @@
 
 use super::stm::StmVariant;
 use super::IkError;
+use crate::error::InvalidInput;
 use crate::math::{first_out_of_range, Bound, Real};
 use serde::{Deserialize, Serialize};
 
@@ -106,14 +107,14 @@ impl Default for IkSettings {
 impl IkSettings {
     /// Parses the settings from the *contents* of a TOML table (`position_weight = 1.0` …).
     pub fn from_toml_str(s: &str) -> Result<Self, IkError> {
-        let settings: Self = toml::from_str(s).map_err(|e| IkError::Settings(e.to_string()))?;
+        let settings: Self = toml::from_str(s)?;
         settings.validate()?;
         Ok(settings)
     }
 
     /// From an already parsed `[ik]` table (an empty table gives the defaults).
     pub fn from_table(t: &toml::Table) -> Result<Self, IkError> {
-        let settings: Self = toml::Value::Table(t.clone()).try_into().map_err(|e: toml::de::Error| IkError::Settings(e.to_string()))?;
+        let settings: Self = toml::Value::Table(t.clone()).try_into()?;
         settings.validate()?;
         Ok(settings)
     }
@@ -126,7 +127,7 @@ impl IkSettings {
             #[serde(default)]
             ik: IkSettings,
         }
-        let f: File = toml::from_str(s).map_err(|e| IkError::Settings(e.to_string()))?;
+        let f: File = toml::from_str(s)?;
         f.ik.validate()?;
         Ok(f.ik)
     }
@@ -155,10 +156,10 @@ impl IkSettings {
         ];
         let bad = first_out_of_range(&positive, Bound::Positive).or_else(|| first_out_of_range(&non_negative, Bound::NonNegative));
         if let Some((name, why)) = bad {
-            return Err(IkError::Settings(format!("{name} {why}")));
+            return Err(IkError::Settings(InvalidInput::new(name, why)));
         }
         if self.max_iterations == 0 {
-            return Err(IkError::Settings("max_iterations must be >= 1".into()));
+            return Err(IkError::Settings(InvalidInput::new("max_iterations", "must be >= 1, got 0")));
         }
         Ok(())
     }

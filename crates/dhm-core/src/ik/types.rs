@@ -3,7 +3,7 @@
 
 use super::qp::{LinearRow, Mat7, QpError, Vec7, MAX_ROWS};
 use crate::anthropometry::Limb;
-use crate::error::DimError;
+use crate::error::{DimError, InvalidInput, NonFiniteError};
 use crate::math::{Real, UnitQuat, Vec3};
 use crate::spatial::SpatialTransform;
 use nalgebra::Quaternion;
@@ -71,13 +71,8 @@ pub struct IkResult {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum IkError {
     /// A NaN or infinite number in an input.
-    #[error("non-finite value in {what} at index {index}")]
-    NonFinite {
-        /// Which input.
-        what: &'static str,
-        /// First offending index.
-        index: usize,
-    },
+    #[error(transparent)]
+    NonFinite(#[from] NonFiniteError),
     /// The target position is farther from the limb base than any meaningful target (its errors
     /// would overflow).
     #[error("target position coordinate {distance} m is beyond {limit} m from the limb base")]
@@ -114,9 +109,12 @@ pub enum IkError {
         /// What does not match.
         why: String,
     },
-    /// Invalid settings.
+    /// A setting out of its range (the argument is the setting's key).
     #[error("IK settings: {0}")]
-    Settings(String),
+    Settings(#[source] InvalidInput),
+    /// Settings that are not a valid `[ik]` table.
+    #[error("IK settings: {0}")]
+    Toml(#[from] toml::de::Error),
     /// The QP backend failed.
     #[error(transparent)]
     Qp(#[from] QpError),

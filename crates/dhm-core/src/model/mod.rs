@@ -22,7 +22,7 @@ pub use joint::{Joint, JointKind, JointLimits};
 pub use state::State;
 pub use subtree::SubModel;
 
-use crate::error::{ModelError, StateError};
+use crate::error::{ModelError, NonFiniteError, StateError};
 use crate::math::{Mat3, Real};
 use crate::spatial::{Inertia, SpatialTransform};
 use serde::{Deserialize, Serialize};
@@ -267,7 +267,7 @@ impl Model {
         crate::error::check_len("v", self.nv(), v.len())?;
         for (what, x) in [("q", q), ("v", v)] {
             if let Some(index) = x.iter().position(|x| !x.is_finite()) {
-                return Err(StateError::NonFinite { what, index, joint: self.dof_joint(index).name.clone() });
+                return Err(NonFiniteError::new(what, index).entry(format!("joint '{}'", self.dof_joint(index).name)).into());
             }
         }
         Ok(())
