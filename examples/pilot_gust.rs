@@ -5,8 +5,9 @@
 //!     [--live [--port P] [--live-speed X]]
 //! ```
 //!
-//! Runs every condition of the scenario (default: the built-in paper study), prints a summary
-//! table and writes under `out/pilot_gust/`: one CSV per condition, the figures in the manner of
+//! Runs every condition of the scenario (default: the built-in paper study), prints each run's
+//! wall time and real-time factor and the summary table ([`dhm::report::summary_table`], as in
+//! docs/study.md), and writes under `out/pilot_gust/`: one CSV per condition, the figures in the manner of
 //! the paper's Figs. 6–9 (conditions overlaid) and one MCAP per condition (Foxglove: 3D scene of
 //! the aircraft, the stick and the pilot's segments, every CSV signal, the pilot's URDF attached,
 //! the scenario and the software version in the metadata). Every condition runs once per stick
@@ -35,8 +36,9 @@ use dhm::coupled::CoupledError;
 use dhm::record::{paper_figures, plot_panels, FigureSpec, PanelSpec, Recorder, SeriesSpec};
 #[cfg(feature = "live")]
 use dhm::record::{LiveOptions, LiveView};
+use dhm::report::{gust_sweep_table, summary_table, sweep_cell, sweep_scenarios};
 use dhm::scenario::{Condition, Scenario};
-use dhm::study::{check_output_dir, run_condition_observed, write_condition_outputs, ConditionRun, Peak, RunObserver};
+use dhm::study::{check_output_dir, run_condition_observed, write_condition_outputs, ConditionRun, RunObserver};
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 use std::path::{Path, PathBuf};
@@ -211,46 +213,19 @@ fn run() -> Result<(), Error> {
     }
 
     println!();
-    println!(
-        "{:<10} {:<8} {:>16} {:>8} {:>16} {:>8} {:>9} {:>7} {:<18} {:>9} {:>8} {:>8} {:>6}",
-        "condition",
-        "coupling",
-        "|Δφ*_ail| [deg]",
-        "at [s]",
-        "|Δφ*_ele| [deg]",
-        "at [s]",
-        "util [%]",
-        "at [s]",
-        "joint",
-        "|φ| [deg]",
-        "|Δψ| [deg]",
-        "wall [s]",
-        "RTF"
-    );
+    println!("{:<10} {:<8} {:>8} {:>6}", "condition", "coupling", "wall [s]", "RTF");
     for (run, case) in runs.iter().zip(&cases) {
         if let Some(CoupledError::Step { time_s, .. }) = &run.failure {
             println!("{:<10} {:<8} FAILED at t = {time_s} s (below)", run.condition.name, case.scenario.stick_coupling.name());
             continue;
         }
-        let s = run.summary(f64::NEG_INFINITY, f64::INFINITY)?;
-        println!(
-            "{:<10} {:<8} {:>16.2} {:>8.3} {:>16.2} {:>8.3} {:>9.1} {:>7.3} {:<18} {:>9.2} {:>8.2} {:>8.2} {:>6.1}",
-            run.condition.name,
-            case.scenario.stick_coupling.name(),
-            s.aileron.value.to_degrees(),
-            s.aileron.time_s,
-            s.elevator.value.to_degrees(),
-            s.elevator.time_s,
-            100.0 * s.utilisation.value,
-            s.utilisation.time_s,
-            s.utilisation.joint,
-            s.roll_rad.to_degrees(),
-            s.yaw_change_rad.to_degrees(),
-            run.wall_s,
-            run.real_time_factor()
-        );
+        println!("{:<10} {:<8} {:>8.2} {:>6.1}", run.condition.name, case.scenario.stick_coupling.name(), run.wall_s, run.real_time_factor());
     }
-    println!("{}", timing.describe("setup, stepping and files; the table's wall and RTF: stepping alone"));
+    println!("{}", timing.describe("setup, stepping and files; the wall and RTF above: stepping alone"));
+    let done: Vec<(dhm::scenario::StickCoupling, &ConditionRun)> =
+        runs.iter().zip(&cases).filter(|(r, _)| r.failure.is_none()).map(|(r, c)| (c.scenario.stick_coupling, r)).collect();
+    println!("\nthe whole run's peaks off the reference, as in docs/study.md:\n");
+    print!("{}", summary_table(&done)?);
     println!("\nwrote under {}:", out.display());
     for (run, case) in runs.iter().zip(&cases) {
         let dir = dir_of(case.scenario);
@@ -389,37 +364,14 @@ where
     Ok((done.into_iter().map(|d| d.0).collect(), timing))
 }
 
-/// One row of the gust sweep.
-struct SweepRow {
-    amplitude_mps: f64,
-    condition: String,
-    util: Peak,
-    in_gust: Peak,
-    /// The larger of the lateral and fore-aft peak deflections (rad).
-    deflection_rad: f64,
-}
-
 /// Runs every condition for each gust amplitude and prints, per amplitude and condition, the
 /// peak utilisation of the right arm's joints and the peak stick deflection from the gust's onset
 /// to 1 s after its end, and the peak utilisation within the gust; writes `gust_sweep.csv` and
 /// `gust_sweep.png`. Runs are 5 s long (the shortest a scenario allows) when the scenario's are
 /// longer. All amplitudes × conditions run at once on `pool`.
 fn gust_sweep(pool: &rayon::ThreadPool, base: &Scenario, amps: &[f64], out: &Path, live: Option<&Mutex<LiveView>>) -> Result<(), Error> {
-    let mut amps = amps.to_vec();
-    amps.sort_by(f64::total_cmp);
-    let mut sc = base.clone();
-    sc.duration_s = sc.duration_s.min(5.0);
-    let (lo, end) = (sc.gust.onset_s, sc.gust.onset_s + sc.gust.duration_s);
-    let hi = end + 1.0;
-    let scenarios = amps
-        .iter()
-        .map(|&a| {
-            let mut s = sc.clone();
-            s.gust.amplitude_mps = a;
-            s.validate()?;
-            Ok(s)
-        })
-        .collect::<Result<Vec<_>, Error>>()?;
+    let scenarios = sweep_scenarios(base, amps)?;
+    let Some(sc) = scenarios.first() else { return Err("--gust-sweep needs at least two amplitudes".into()) };
     let cases: Vec<Case> = scenarios
         .iter()
         .flat_map(|s| {
@@ -428,19 +380,10 @@ fn gust_sweep(pool: &rayon::ThreadPool, base: &Scenario, amps: &[f64], out: &Pat
         })
         .collect();
     // The live view needs the scene; the sweep records none otherwise.
-    let scene_every = if live.is_some() { scene_every_100_hz(&sc) } else { 0 };
+    let scene_every = if live.is_some() { scene_every_100_hz(sc) } else { 0 };
     let (rows, timing) = run_cases(pool, live, &cases, scene_every, "peaks", |case, run| {
-        let util = run.peak_utilisation(lo, hi)?;
-        let in_gust = run.peak_utilisation(lo, end)?;
-        let [ail, ele] = run.peak_stick_deflection(lo, hi)?;
-        let detail = format!("peak utilisation {:.1} % ({})", 100.0 * util.value, util.joint);
-        let row = SweepRow {
-            amplitude_mps: case.scenario.gust.amplitude_mps,
-            condition: case.condition.name.clone(),
-            util,
-            in_gust,
-            deflection_rad: ail.value.max(ele.value),
-        };
+        let row = sweep_cell(case.scenario, &run)?;
+        let detail = format!("peak utilisation {:.1} % ({})", 100.0 * row.util.value, row.util.joint);
         Ok((row, detail))
     })?;
 
@@ -471,6 +414,8 @@ fn gust_sweep(pool: &rayon::ThreadPool, base: &Scenario, amps: &[f64], out: &Pat
         curve.push(a, &[util.value, defl])?;
     }
     println!("{}", timing.describe("setup, stepping and peaks"));
+    println!("\npeak utilisation from the gust's onset to 1 s after its end (within the gust), as in docs/study.md:\n");
+    print!("{}", gust_sweep_table(&rows));
     let path = out.join("gust_sweep.csv");
     std::fs::write(&path, csv).map_err(|e| format!("writing {}: {e}", path.display()))?;
     let fig = FigureSpec {

@@ -28,7 +28,7 @@ pub const SERIES_TOLERANCE: f64 = 0.02;
 /// The reference of `run`: RK4 at a quarter of its step, the IK at the run's rate (every fourth
 /// reference step) or, with `ik_every_step`, at every reference step. The IK is a discrete
 /// process whose iterates start from the last call's solution, so its call rate is part of the
-/// model, as a controller's sample rate is (README, "Speed and accuracy").
+/// model, as a controller's sample rate is (docs/integrators.md, "The IK's rate is part of the model").
 pub fn reference_scenario(run: &Scenario, ik_every_step: bool) -> Scenario {
     let mut reference = run.clone();
     reference.step_s = run.step_s / 4.0;

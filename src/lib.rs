@@ -26,6 +26,13 @@ pub mod pilot;
 #[cfg(feature = "rapier")]
 pub mod rapier;
 pub mod record;
+#[cfg(feature = "study")]
+pub mod report;
 pub mod scenario;
 #[cfg(feature = "study")]
 pub mod study;
+
+// The README's Rust snippets are compiled and run by `cargo test` (doctests).
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

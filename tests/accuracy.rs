@@ -24,7 +24,7 @@ fn agreement(run: &Scenario, condition: &str) -> Agreement {
 fn the_default_run_agrees_with_the_reference_run() {
     let mut s = Scenario::builtin();
     s.duration_s = 5.0;
-    // The two closest to the bar (README "Speed and accuracy": worst series 1.60 % and 1.88 %).
+    // The two closest to the bar (docs/integrators.md, the accuracy table).
     for condition in ["RS_Tr0.1", "FS_Tr0.2"] {
         let a = agreement(&s, condition);
         assert!(a.within(PEAK_TOLERANCE, SERIES_TOLERANCE), "{condition}: {a}");
@@ -65,9 +65,9 @@ fn a_reference_with_a_different_condition_does_not_agree() {
 
 #[test]
 fn heun_and_the_split_integrator_agree_where_they_meet_the_bar() {
-    // Heun with both stages' rigid body, where it is closest to the bar (README: worst series
-    // 1.85 %, FS_Tr0.2); the split integrator, one evaluation per step, for the full-strength
-    // pilot only (the reduced-strength run misses it: README, "Speed and accuracy").
+    // Heun with both stages' rigid body, where it is closest to the bar (FS_Tr0.2); the split
+    // integrator, one evaluation per step, for the full-strength pilot only (the reduced-strength
+    // run misses it: docs/integrators.md, the accuracy table).
     for (integrator, condition) in [(Integrator::Heun, "FS_Tr0.2"), (Integrator::Split, "FS_Tr0.1")] {
         let mut s = Scenario::builtin();
         s.duration_s = 5.0;

@@ -183,7 +183,7 @@ fn the_deflection_is_larger_for_the_longer_reaction_time() {
 }
 
 #[test]
-#[ignore = "does not hold with the paper's A = 28 m/s: the reduced-strength pilot peaks at 65 % (shoulder rotation; 82 % in the paper coupling, tests/paper_coupling.rs); the pattern appears from A = 36 m/s, see the test below, and README \"What decides the RS finding\""]
+#[ignore = "does not hold with the paper's A = 28 m/s: the reduced-strength pilot's shoulder stays below saturation in both couplings (docs/study.md, summary table); the pattern appears from A = 36 m/s, see the test below, and docs/study.md \"What decides the reduced-strength finding\""]
 fn the_reduced_strength_pilot_saturates_a_shoulder_joint() {
     let f = default_findings();
     assert!(f.u_rs >= 0.999, "RS shoulder utilisation {:.3}", f.u_rs);
@@ -217,7 +217,7 @@ fn with_a_stronger_gust_the_reduced_strength_pilot_saturates_the_shoulder_and_th
 
 #[test]
 fn the_gust_itself_loads_the_arm_little_and_the_shoulder_rotation_peak_follows_the_roll_correction() {
-    // Where the arm's load comes from (README). With the roll controller off, the gust moves the
+    // Where the arm's load comes from (docs/study.md, "the gust sweep"). With the roll controller off, the gust moves the
     // stick sideways by a fraction of a degree, and the arm's most loaded DOF is the shoulder's
     // flexion within the gust (the vertical component's -4.7 g). With it on, the shoulder's
     // rotation peaks after the gust, when the arm moves the stick by the controller's correction

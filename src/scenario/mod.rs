@@ -125,8 +125,8 @@ pub enum FeedForwardWrench {
 
 /// How the pilot's right hand is coupled to the centre stick (scenario key `stick_coupling`).
 ///
-/// Both are legitimate models; they answer different questions (README, "The pilot study against
-/// the paper"; [`crate::coupled`]).
+/// Both are legitimate models; they answer different questions (docs/study.md, "Two stick
+/// couplings"; [`crate::coupled`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum StickCoupling {

@@ -46,7 +46,7 @@ pub(super) enum Stage {
     /// feed-forward is an RNEA of the limb at its reference state in its filtered base motion
     /// and tip wrench: it moves with the reaction-time and reference filters only (time
     /// constants of tens of milliseconds and more), so a 1 kHz step holds it with an error far
-    /// below the coupling's own hold (README "Speed and accuracy"); the PD and adaptive terms,
+    /// below the coupling's own hold (docs/integrators.md); the PD and adaptive terms,
     /// which act on the limb's own state, are evaluated anew.
     LaterHeldFeedForward,
     /// A later one with the feed-forward and the rigid body held from the last evaluation: its
