@@ -65,6 +65,17 @@ fn malformed_scenarios_name_the_key() {
 }
 
 #[test]
+fn a_scenario_without_an_integrator_takes_the_default() {
+    let good = dhm::scenario::PAPER_TOML;
+    let line = "integrator = \"heun_held_body\"\n";
+    assert!(good.contains(line));
+    let s = Scenario::from_toml_str(&good.replace(line, "")).expect("parse");
+    assert_eq!(s.integrator, Integrator::default());
+    let s = Scenario::from_toml_str(&good.replace(line, "integrator = \"rk4\"\n")).expect("parse");
+    assert_eq!(s.integrator, Integrator::Rk4);
+}
+
+#[test]
 fn files_resolve_relative_to_the_scenario() {
     let dir = std::env::temp_dir().join(format!("dhm-scenario-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp dir");

@@ -8,7 +8,7 @@
 // with a typed error other than a non-finite state ("never a NaN later").
 
 use dhm_core::math::Vec3;
-use dhm_core::{BodyData, ControlParams, Human, HumanError, HumanModel, IkSettings, SeatMotion, StepInputs, Subject};
+use dhm_core::{BodyData, Human, HumanError, HumanModel, SeatMotion, StepInputs, Subject};
 
 /// Runs one input: as a file, and as a patch on the built-in body data (`crate::patch`).
 pub fn run(data: &[u8]) {
@@ -25,9 +25,7 @@ fn check(text: &str) {
     for b in hm.model.bodies() {
         assert!(b.inertia.check().is_ok(), "accepted body data gave body '{}' a bad inertia {:?}", b.name, b.inertia);
     }
-    let Ok(params) = ControlParams::from_table(&body.control) else { return };
-    let Ok(ik) = IkSettings::from_table(&body.ik) else { return };
-    let Ok(mut human) = Human::new(hm, params, ik) else { return };
+    let Ok(mut human) = Human::builder().body_data(body).build() else { return };
     let seat = SeatMotion::at_rest(Vec3::new(0.0, 0.0, -9.81));
     for _ in 0..3 {
         match human.step(1e-3, &StepInputs::new(seat)) {

@@ -73,11 +73,11 @@ use crate::record::RecordError;
 use crate::scenario::{Condition, Scenario, ScenarioError, StickCoupling};
 use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Wind};
 use dhm_core::algo;
-use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
+use dhm_core::anthropometry::{BodyData, Limb, Subject};
 use dhm_core::ik::IkStatus;
 use dhm_core::math::{first_out_of_range, Bound};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError, StepInputs};
+use dhm_core::{BaseMotion, ExternalWrench, FrameId, Human, HumanError, ModelError, StepInputs};
 use nalgebra::{Isometry3, Vector3};
 
 /// Errors of the coupled simulation.
@@ -270,24 +270,23 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
         None => BodyData::builtin_male()?,
     };
     let subject = Subject { stature_m: scenario.pilot.stature_m, mass_kg: scenario.pilot.mass_kg, sex: scenario.pilot.sex };
-    let hm = HumanModel::build(&data, &subject)?;
-    let mut table = data.control.clone();
+    let mut control = toml::Table::new();
     for (k, v) in &scenario.pilot.overrides {
-        table.insert(k.clone(), toml::Value::Float(*v));
+        control.insert(k.clone(), toml::Value::Float(*v));
     }
-    table.insert("reaction_time_s".into(), toml::Value::Float(condition.reaction_time_s));
-    table.insert("strength".into(), toml::Value::Float(condition.strength_factor));
-    let params = ControlParams::from_table(&table).map_err(|e| CoupledError::Invalid { key: "pilot.overrides".into(), why: e.to_string() })?;
-    let ik = if data.ik.is_empty() {
-        IkSettings::default()
-    } else {
-        let text = toml::to_string(&data.ik).map_err(|e| CoupledError::Invalid { key: "body file [ik]".into(), why: e.to_string() })?;
-        IkSettings::from_toml_str(&text).map_err(|e| CoupledError::Invalid { key: "body file [ik]".into(), why: e.to_string() })?
-    };
-    let mut human = Human::new(hm, params, ik)?;
-    human.set_ik_every(u64::from(scenario.ik_every_n_steps));
-    human.set_integrator(scenario.integrator);
-    Ok(human)
+    control.insert("reaction_time_s".into(), toml::Value::Float(condition.reaction_time_s));
+    control.insert("strength".into(), toml::Value::Float(condition.strength_factor));
+    let human = Human::builder()
+        .body_data(data)
+        .subject(subject)
+        .control_table(control)
+        .integrator(scenario.integrator)
+        .ik_every(u64::from(scenario.ik_every_n_steps))
+        .build();
+    human.map_err(|e| match e {
+        HumanError::Toml(_) | HumanError::Param { .. } => CoupledError::Invalid { key: "pilot.overrides".into(), why: e.to_string() },
+        e => e.into(),
+    })
 }
 
 impl CoupledSim {

@@ -230,7 +230,8 @@ pub struct Scenario {
     pub step_s: f64,
     /// The IK runs every this many steps (1 = every step).
     pub ik_every_n_steps: u32,
-    /// Integrator of the coupled state.
+    /// The human's integrator. Default [`Integrator::default`].
+    #[serde(default)]
     pub integrator: Integrator,
     /// How the right hand is coupled to the stick. Default `grip`.
     #[serde(default)]

@@ -1,4 +1,4 @@
-//! `human/step`: one step of the whole `Human` (IK, motor control, skeleton; RK4) at dt = 1 ms,
+//! `human/step`: one step of the whole `Human` (IK, motor control, skeleton; RK4 unless named) at dt = 1 ms,
 //! with the IK every step and every 10 steps, while the right hand tracks a slowly moving
 //! target (the pilot's case) and the other limbs hold their rest targets. The real-time factor
 //! is 1 ms divided by the time per step.
@@ -18,9 +18,7 @@ fn bench(c: &mut Criterion) {
         ("step_ik_every_step_split", 1, Integrator::Split),
         ("step_ik_every_step_heun", 1, Integrator::Heun),
     ] {
-        let mut h = Human::builtin().expect("the built-in human builds");
-        h.set_ik_every(ik_every);
-        h.set_integrator(integrator);
+        let mut h = Human::builder().ik_every(ik_every).integrator(integrator).build().expect("the built-in human builds");
         let seat = SeatMotion::at_rest(g);
         let out = h.step(1e-3, &StepInputs::new(seat)).expect("first step");
         let rest: Vec<_> = out.limbs.iter().map(|l| Some(l.tip_pose)).collect();

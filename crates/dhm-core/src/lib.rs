@@ -27,6 +27,6 @@ pub mod urdf;
 pub use anthropometry::{BodyData, HumanModel, Limb, LimbChain, Sex, Subject, TorsoDims};
 pub use control::ControlParams;
 pub use error::{DimError, ModelError, NonFiniteError, StateError};
-pub use human::{ExternalWrench, FrameKey, Human, HumanError, HumanOutputs, HumanState, Integrator, LimbOutputs, SeatMotion, StepInputs};
+pub use human::{ExternalWrench, FrameKey, Human, HumanBuilder, HumanError, HumanOutputs, HumanState, Integrator, LimbOutputs, SeatMotion, StepInputs};
 pub use ik::{IkError, IkResult, IkSettings, IkStatus, IkTarget, LimbIk, TorsoPrism};
 pub use model::{BaseMotion, Body, BodyId, Data, Frame, FrameId, Joint, JointKind, JointLimits, Model, ModelBuilder, State, SubModel};

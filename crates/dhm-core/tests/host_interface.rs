@@ -6,12 +6,11 @@
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm_core::algo;
-use dhm_core::anthropometry::{BodyData, HumanModel, Limb};
-use dhm_core::ik::IkSettings;
+use dhm_core::anthropometry::{HumanModel, Limb};
 use dhm_core::math::{DVec, Mat3, Real, Vec3};
 use dhm_core::model::{Data, FrameId, Model};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{samples, BaseMotion, ControlParams, Human, Integrator, SeatMotion, StepInputs};
+use dhm_core::{samples, BaseMotion, Human, Integrator, SeatMotion, StepInputs};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -181,8 +180,8 @@ fn seat_reaction_at_rest_is_the_weight() {
 /// rest targets: for each step, (ΔP + dt R_lin, ΔL + dt R_ang, dt |R_lin|, dt |R_ang|).
 fn reach_momentum_run(integrator: Integrator) -> Vec<(Real, Real, Real, Real)> {
     let zero = Vec3::zeros();
-    let mut h = human(zero);
-    h.set_integrator(integrator);
+    let mut h = Human::builder().integrator(integrator).build().unwrap();
+    h.reset(&SeatMotion::at_rest(zero));
     let mut targets = rest_targets(&mut h, zero);
     let start = targets[0].unwrap();
     let model = h.model().clone();
@@ -273,7 +272,11 @@ struct ReadAccess {
 }
 
 fn read_access_on_the_reach(dt: Real) -> ReadAccess {
-    let mut h = human(G);
+    // RK4, whose step follows the trapezoid of the end twists within the bound below; the
+    // default integrator's held rigid body adds an error of the same order in dt with a larger
+    // constant (3.5e-3 rad/s at 1 ms, against the bound's 2e-3).
+    let mut h = Human::builder().integrator(Integrator::Rk4).build().unwrap();
+    h.reset(&SeatMotion::at_rest(G));
     let out = h.step(dt, &StepInputs::new(SeatMotion::at_rest(G))).unwrap();
     let mut targets: [Option<SpatialTransform>; 4] = std::array::from_fn(|k| Some(out.limbs[k].tip_pose));
     let start = targets[0].unwrap();
@@ -369,7 +372,6 @@ fn read_access_matches_forward_kinematics() {
 
 #[test]
 fn a_standing_human_holds_its_standing_rest_posture() {
-    let data = BodyData::builtin_male().unwrap();
     let mut hm = HumanModel::builtin_male().unwrap();
     assert_eq!(hm.rest_posture, "seated");
     let seated = hm.postures["seated"].clone();
@@ -380,7 +382,7 @@ fn a_standing_human_holds_its_standing_rest_posture() {
     assert_eq!(hm.q_rest, standing);
     let e = hm.clone().set_rest_posture("kneeling").unwrap_err().to_string();
     assert!(e.contains("kneeling") && e.contains("seated") && e.contains("standing"), "{e}");
-    let mut h = Human::new(hm, ControlParams::from_table(&data.control).unwrap(), IkSettings::default()).unwrap();
+    let mut h = Human::builder().human_model(hm).build().unwrap();
     h.reset(&SeatMotion::at_rest(G));
     assert_eq!(h.q().into_owned(), standing, "after reset q is the standing posture");
     let model = h.model().clone();

@@ -1,20 +1,18 @@
 //! The `Human` in closed loop: posture holding, tracking, the reaction-time argument,
-//! adaptive impedance in a divergent force field, torque limits, save/restore and bad input.
+//! adaptive impedance in a divergent force field, torque limits, save/restore and bad input, and
+//! building it (`Human::builder`).
 #![allow(clippy::unwrap_used)] // tests unwrap: a failure is the test failing
 
 use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
-use dhm_core::ik::IkSettings;
 use dhm_core::math::{Real, Vec3};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, Human, HumanError, SeatMotion, StepInputs};
+use dhm_core::{BaseMotion, ControlParams, ExternalWrench, Human, HumanError, IkSettings, Integrator, SeatMotion, StepInputs};
 
 const G: Vec3 = Vec3::new(0.0, 0.0, -9.81);
 const DT: Real = 1e-3;
 
 fn human(params: ControlParams) -> Human {
-    let data = BodyData::builtin_male().unwrap();
-    let hm = HumanModel::build(&data, &Subject::default_for(&data)).unwrap();
-    let mut h = Human::new(hm, params, IkSettings::default()).unwrap();
+    let mut h = Human::builder().control(params).build().unwrap();
     h.reset(&SeatMotion::at_rest(G));
     h
 }
@@ -323,7 +321,8 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     t[0] = Some(SpatialTransform::new(dhm_core::math::Mat3::identity() * 2.0, Vec3::new(0.3, 0.0, 0.0)));
     let e = h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(t)).unwrap_err();
     assert!(e.to_string().contains("not a proper rotation"), "{e}");
-    // A finite but absurd wrench drives the state to infinity: the step fails, naming the state
+    // A finite but absurd wrench (1e308 N: the hand's acceleration overflows under any
+    // integrator) drives the state to infinity: the step fails, naming the state
     // entry, and leaves the state as it was, the IK solutions of a moved target included
     // (regression: they were kept).
     // The arm moves for a while first, so that the read-access poses are not the last stage's.
@@ -335,7 +334,7 @@ fn non_finite_inputs_stop_the_step_with_the_quantity_named() {
     moved.translation.x += 0.05;
     let before = h.state().clone();
     let kinematics_before = h.kinematics().clone();
-    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e306)) }];
+    let w = [ExternalWrench { frame: grip, wrench: Force::new(Vec3::zeros(), Vec3::new(0.0, 0.0, 1e308)) }];
     let inputs = StepInputs::new(SeatMotion::at_rest(G)).with_wrenches(&w).with_targets([Some(moved), None, None, None]);
     let e = h.step(DT, &inputs).unwrap_err();
     assert!(e.to_string().contains("non-finite value in state"), "{e}");
@@ -363,14 +362,100 @@ fn the_data_file_control_table_is_the_default_and_overrides_apply() {
     let mut p = ControlParams::default();
     p.stiffness_nm_per_rad.insert("r_elbow_flex".into(), 77.0);
     let hm = HumanModel::build(&data, &Subject::default_for(&data)).unwrap();
-    let h = Human::new(hm.clone(), p.clone(), IkSettings::default()).unwrap();
+    let h = Human::builder().human_model(hm.clone()).control(p.clone()).build().unwrap();
     assert_eq!(h.limb_gains(Limb::RightArm).k[3], 77.0);
     p.stiffness_nm_per_rad.insert("lumbar_flex".into(), 1.0);
     let err = |r: Result<Human, HumanError>| r.err().map(|e| e.to_string()).unwrap_or_default();
-    assert!(err(Human::new(hm.clone(), p.clone(), IkSettings::default())).contains("lumbar_flex"));
+    assert!(err(Human::builder().human_model(hm.clone()).control(p.clone()).build()).contains("lumbar_flex"));
     p.stiffness_nm_per_rad.clear();
     p.damping_nms_per_rad.insert("r_elbo".into(), 1.0);
-    assert!(err(Human::new(hm, p, IkSettings::default())).contains("r_elbo"));
+    assert!(err(Human::builder().human_model(hm).control(p).build()).contains("r_elbo"));
+}
+
+fn table(text: &str) -> toml::Table {
+    toml::from_str(text).unwrap()
+}
+
+#[test]
+fn the_builder_defaults_are_the_built_in_human_with_the_default_integrator() {
+    let h = Human::builder().build().unwrap();
+    assert_eq!((h.integrator(), h.ik_every()), (Integrator::HeunHeldBody, 1));
+    assert_eq!(h.integrator(), Integrator::default());
+    assert_eq!(h.params(), &ControlParams::default());
+    let data = BodyData::builtin_male().unwrap();
+    assert_eq!(h.human_model().subject, Subject::default_for(&data));
+    assert_eq!(h.human_model().rest_posture, "seated");
+    assert_eq!(h.q().into_owned(), h.human_model().q_rest);
+    // The shorthand is the same human, state for state.
+    let b = Human::builtin().unwrap();
+    assert_eq!((b.integrator(), b.ik_every(), b.params(), b.state()), (h.integrator(), h.ik_every(), h.params(), h.state()));
+}
+
+#[test]
+fn every_builder_setting_reaches_the_human() {
+    // Subject: the body's mass is the subject's.
+    let data = BodyData::builtin_male().unwrap();
+    let small = Subject { stature_m: 1.62, mass_kg: 58.0, ..Subject::default_for(&data) };
+    let h = Human::builder().body_data(data.clone()).subject(small).build().unwrap();
+    assert_eq!(h.human_model().subject, small);
+    assert!((h.center_of_mass().1 - 58.0).abs() < 1e-9, "mass {}", h.center_of_mass().1);
+    // Control: keys merged over the file's table, nested tables too, and over typed parameters.
+    let h = Human::builder()
+        .control_table(table("reaction_time_s = 0.15\n[stiffness_nm_per_rad]\nr_elbow_flex = 50.0"))
+        .control_table(table("[stiffness_nm_per_rad]\nr_wrist_flex = 5.0"))
+        .build()
+        .unwrap();
+    assert_eq!(h.params().reaction_time_s, 0.15);
+    assert_eq!(h.params().strength, ControlParams::default().strength);
+    assert_eq!((h.limb_gains(Limb::RightArm).k[3], h.limb_gains(Limb::RightArm).k[5]), (50.0, 5.0));
+    let typed = ControlParams { strength: 0.8, ..ControlParams::default() };
+    let h = Human::builder().control(typed).control_table(table("reaction_time_s = 0.2")).build().unwrap();
+    assert_eq!((h.params().strength, h.params().reaction_time_s), (0.8, 0.2));
+    // Rest posture: the human starts in it.
+    let h = Human::builder().rest_posture("standing").build().unwrap();
+    assert_eq!(h.q().into_owned(), h.human_model().postures["standing"]);
+    // Integrator and IK rate: the IK runs on steps 0, 3, 6, … only.
+    let mut h = Human::builder().integrator(Integrator::Rk4).ik_every(3).build().unwrap();
+    assert_eq!((h.integrator(), h.ik_every()), (Integrator::Rk4, 3));
+    let targets = [Some(h.frame_pose("r_grip").unwrap()), None, None, None];
+    let ran: Vec<bool> = (0..7).map(|_| h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets(targets)).unwrap().limbs[0].ik.is_some()).collect();
+    assert_eq!(ran, [true, false, false, true, false, false, true]);
+    // The integrator changes the run: RK4 and the default part after a few steps of a reach.
+    let reach = |integrator: Integrator| {
+        let mut h = Human::builder().integrator(integrator).build().unwrap();
+        let mut t = h.frame_pose("r_grip").unwrap();
+        t.translation.x += 0.05;
+        for _ in 0..20 {
+            h.step(DT, &StepInputs::new(SeatMotion::at_rest(G)).with_targets([Some(t), None, None, None])).unwrap();
+        }
+        h.q().into_owned()
+    };
+    let (rk4, default) = (reach(Integrator::Rk4), reach(Integrator::default()));
+    let diff = (&rk4 - &default).amax();
+    assert!(rk4 != default && diff < 1e-2, "|q_rk4 − q_default| = {diff} rad");
+    // IK settings: the keys are read and checked.
+    assert!(Human::builder().ik_table(table("max_iterations = 7")).build().is_ok());
+    assert!(Human::builder().ik(IkSettings { max_iterations: 7, ..IkSettings::default() }).ik_table(table("damping = 0.02")).build().is_ok());
+}
+
+#[test]
+fn bad_builder_settings_are_refused_naming_the_setting() {
+    let err = |b: dhm_core::HumanBuilder| b.build().err().map(|e| e.to_string()).unwrap_or_default();
+    let e = err(Human::builder().ik_every(0));
+    assert_eq!(e, "ik_every: must be >= 1, got 0");
+    let e = err(Human::builder().control_table(table("reaction_tme_s = 0.1")));
+    assert!(e.contains("[control]") && e.contains("reaction_tme_s"), "{e}");
+    let e = err(Human::builder().control_table(table("reaction_time_s = -1.0")));
+    assert!(e.contains("reaction_time_s"), "{e}");
+    let e = err(Human::builder().ik_table(table("max_iteration = 7")));
+    assert!(e.contains("[ik]") && e.contains("max_iteration"), "{e}");
+    let e = err(Human::builder().ik_table(table("position_tolerance = -1.0")));
+    assert!(e.contains("position_tolerance"), "{e}");
+    let e = err(Human::builder().rest_posture("kneeling"));
+    assert!(e.contains("kneeling") && e.contains("standing"), "{e}");
+    let data = BodyData::builtin_male().unwrap();
+    let e = err(Human::builder().subject(Subject { stature_m: 3.0, ..Subject::default_for(&data) }));
+    assert!(e.contains("stature"), "{e}");
 }
 
 #[test]

@@ -86,12 +86,11 @@ def bench_simulation(repeat: int) -> tuple[float, float, float]:
 
 
 def bench_human(repeat: int) -> Optional[float]:
-    """µs per `Human.step` as the Rust `human/step_ik_every_step`: IK every step, the right hand
-    on a 2 cm circle at 0.5 Hz, the other limbs on their rest targets."""
+    """µs per `Human.step` as the Rust `human/step_ik_every_step`: RK4, IK every step, the right
+    hand on a 2 cm circle at 0.5 Hz, the other limbs on their rest targets."""
     if not hasattr(dhm, "Human"):
         return None
-    h: Any = getattr(dhm, "Human")()
-    h.set_ik_every(1)
+    h: Any = getattr(dhm, "Human")(integrator="rk4", ik_every=1)
     seat = getattr(dhm, "SeatMotion").at_rest(G)
     out = h.step(1e-3, seat)
     targets = [limb.tip_pose for limb in out.limbs]

@@ -46,6 +46,13 @@ pub(crate) fn parse_sex(sex: &str) -> PyResult<Sex> {
     }
 }
 
+pub(crate) fn sex_name(sex: Sex) -> &'static str {
+    match sex {
+        Sex::Male => "male",
+        Sex::Female => "female",
+    }
+}
+
 /// The body data: the built-in file or a TOML text.
 pub(crate) fn body_data(body_toml: Option<&str>) -> PyResult<BodyData> {
     match body_toml {
@@ -54,21 +61,19 @@ pub(crate) fn body_data(body_toml: Option<&str>) -> PyResult<BodyData> {
     }
 }
 
-pub(crate) fn human_model(
-    stature_m: Option<f64>,
-    mass_kg: Option<f64>,
-    sex: Option<&str>,
-    body_toml: Option<&str>,
-    rest_posture: Option<&str>,
-) -> PyResult<HumanModel> {
-    let data = body_data(body_toml)?;
-    let d = Subject::default_for(&data);
+/// The subject of `data` with the given stature, mass and sex in place of the file's own.
+pub(crate) fn subject(data: &BodyData, stature_m: Option<f64>, mass_kg: Option<f64>, sex: Option<&str>) -> PyResult<Subject> {
+    let d = Subject::default_for(data);
     let sex = match sex {
         Some(s) => parse_sex(s)?,
         None => d.sex,
     };
-    let subject = Subject { stature_m: stature_m.unwrap_or(d.stature_m), mass_kg: mass_kg.unwrap_or(d.mass_kg), sex };
-    let mut hm = HumanModel::build(&data, &subject).py()?;
+    Ok(Subject { stature_m: stature_m.unwrap_or(d.stature_m), mass_kg: mass_kg.unwrap_or(d.mass_kg), sex })
+}
+
+fn human_model(stature_m: Option<f64>, mass_kg: Option<f64>, sex: Option<&str>, body_toml: Option<&str>, rest_posture: Option<&str>) -> PyResult<HumanModel> {
+    let data = body_data(body_toml)?;
+    let mut hm = HumanModel::build(&data, &subject(&data, stature_m, mass_kg, sex)?).py()?;
     if let Some(p) = rest_posture {
         hm.set_rest_posture(p).py()?;
     }
@@ -213,6 +218,10 @@ impl Data {
     fn ddq<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array1(py, self.inner.ddq.as_slice())
     }
+    fn __repr__(&self) -> String {
+        let (nv, bodies, frames) = self.shape;
+        format!("Data(nv={nv}, bodies={bodies}, frames={frames})")
+    }
 }
 
 #[pymethods]
@@ -260,6 +269,16 @@ impl BaseMotion {
     #[getter]
     fn acceleration<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         array1(py, self.inner.acceleration.to_vec6().as_slice())
+    }
+    fn __repr__(&self) -> String {
+        let b = &self.inner;
+        format!(
+            "BaseMotion(translation={:?}, rotation_xyzw={:?}, velocity={:?}, acceleration={:?})",
+            b.world_from_base.translation.as_slice(),
+            b.world_from_base.quaternion().coords.as_slice(),
+            b.velocity.to_vec6().as_slice(),
+            b.acceleration.to_vec6().as_slice()
+        )
     }
 }
 

@@ -69,7 +69,7 @@ fn human_kind(e: &HumanError) -> Kind {
         HumanError::Ik { source, .. } | HumanError::IkSettings(source) => ik_kind(source),
         HumanError::NonFinite { .. } => Kind::NonFinite,
         HumanError::Dim { .. } => Kind::Shape,
-        HumanError::Param { .. } | HumanError::Toml(_) => Kind::Data,
+        HumanError::Param { .. } | HumanError::Toml(_) | HumanError::Invalid { .. } => Kind::Data,
     }
 }
 

@@ -186,7 +186,14 @@ impl Scenario {
     }
     fn __repr__(&self) -> String {
         let s = &self.inner;
-        format!("Scenario('{}', duration_s={}, step_s={}, conditions={:?})", s.name, s.duration_s, s.step_s, self.conditions())
+        format!(
+            "Scenario('{}', duration_s={}, step_s={}, integrator='{}', conditions={:?})",
+            s.name,
+            s.duration_s,
+            s.step_s,
+            s.integrator.name(),
+            self.conditions()
+        )
     }
 }
 

@@ -186,8 +186,7 @@ CHILD = textwrap.dedent(
 
 def test_a_pickled_human_continues_bit_for_bit_in_a_fresh_process(tmp_path: Path) -> None:
     control = {"strength": 0.9, "stiffness_nm_per_rad": {"r_elbow_flex": 25.0}}
-    h = dhm.Human(stature_m=1.80, mass_kg=75.0, control=control)
-    h.set_ik_every(3)
+    h = dhm.Human(stature_m=1.80, mass_kg=75.0, control=control, ik_every=3)
     start = h.frame_pose("r_grip")
     for inputs in schedule(0, 200, start):
         h.step(DT, **inputs)
@@ -196,7 +195,7 @@ def test_a_pickled_human_continues_bit_for_bit_in_a_fresh_process(tmp_path: Path
     saved.write_bytes(pickle.dumps({"human": h, "inputs": rest, "dt": DT}))
     # A copy in this process too, and the state alone through pickle.
     twin = pickle.loads(pickle.dumps(h))
-    assert same_state(twin.state, h.state) and twin.ik_every == 3 and twin.integrator == "rk4"
+    assert same_state(twin.state, h.state) and twin.ik_every == 3 and twin.integrator == "heun_held_body"
     assert same_state(pickle.loads(pickle.dumps(h.state)), h.state)
     for inputs in rest:
         h.step(DT, **inputs)
@@ -213,9 +212,8 @@ def test_a_pickled_human_continues_bit_for_bit_in_a_fresh_process(tmp_path: Path
 
 
 def test_a_restored_state_repeats_the_run() -> None:
-    h = dhm.Human()
     # The integrator that carries the most from one evaluation to the next within a step.
-    h.set_integrator("heun_held_body")
+    h = dhm.Human(integrator="heun_held_body")
     start = h.frame_pose("r_grip")
     for inputs in schedule(0, 50, start):
         h.step(DT, **inputs)
@@ -288,19 +286,22 @@ def test_bad_input_raises_the_documented_errors_and_leaves_the_human_unchanged()
         (DataError, r"dt: must be finite and > 0, got NaN", lambda: h.step(nan)),
         (ShapeError, r"state.x: expected length \d+, got \d+", restore(x[:-1], q_ik)),
         (ShapeError, r"state.q_ik: expected length 34, got 35", restore(x, np.r_[q_ik, 0.0])),
-        (NonFiniteError, r"state.x \(v\[lumbar_flex\]\): non-finite value NaN at index 34", restore(nan_at(x, 34), q_ik)),
-        (NonFiniteError, r"state.q_ik: non-finite value NaN at index 7", restore(x, nan_at(q_ik, 7))),
+        (NonFiniteError, r"state.x \(v\[lumbar_flex\]\) at index 34", restore(nan_at(x, 34), q_ik)),
+        (NonFiniteError, r"state.q_ik \(\w+\) at index 7", restore(x, nan_at(q_ik, 7))),
+        (NonFiniteError, r"state.t", lambda: h.set_state(dhm.HumanState(nan, before.steps, x, q_ik))),
         (UnknownNameError, r"unknown frame 'nope'", lambda: h.frame_pose("nope")),
         (OutOfRangeError, r"frame -1", lambda: h.frame_velocity(-1)),
-        (DataError, r"integrator: expected 'rk4', 'heun', 'heun_held_body', 'semi_implicit_euler' or 'split', got 'eu'", lambda: h.set_integrator("eu")),
-        (DataError, r"ik_every: must be >= 1, got 0", lambda: h.set_ik_every(0)),
+        (DataError, r"integrator: expected 'rk4', .*'heun_held_body' or .*, got 'eu'", lambda: setattr(h, "integrator", "eu")),
+        (DataError, r"ik_every: must be >= 1, got 0", lambda: setattr(h, "ik_every", 0)),
+        (DataError, r"ik_every: must be >= 1, got -2", lambda: dhm.Human(ik_every=-2)),
+        (DataError, r"integrator: expected .* got 'RK4'", lambda: dhm.Human(integrator="RK4")),
         (OutOfRangeError, r"state entry 100000", lambda: h.state_name(100000)),
     ]
     for kind, message, call in cases:
         with pytest.raises(kind, match=message):
             call()
         assert same_state(h.state, before), message
-    assert h.integrator == "rk4" and h.ik_every == 1
+    assert h.integrator == "heun_held_body" and h.ik_every == 1
     # Unchanged also in what comes next: it steps on exactly like its twin.
     for inputs in schedule(20, 10, start):
         h.step(DT, **inputs)
@@ -372,8 +373,8 @@ def main() -> None:
     h = dhm.Human(
         stature_m=1.8, control={"strength": 0.9, "stiffness_nm_per_rad": {"r_elbow_flex": 30}}, ik="max_iterations = 40"
     )
-    h.set_integrator("semi_implicit_euler")
-    h.set_ik_every(2)
+    h.integrator = "semi_implicit_euler"
+    h.ik_every = 2
     value = reach(h, 0.01)
     h.step(1e-3, wrenches=[("l_grip", np.zeros(6)), (3, [0.0] * 6)], sensed=[None, np.zeros(6), None, None])
     state: dhm.HumanState = h.state
@@ -385,7 +386,7 @@ def main() -> None:
 
 
 def _misuse(h: dhm.Human) -> None:
-    h.set_integrator("euler")  # type: ignore[arg-type]
+    h.integrator = "euler"  # type: ignore[assignment]
     h.step("1e-3")  # type: ignore[arg-type]
     h.frame_pose(1.5)  # type: ignore[arg-type]
     n: int = h.t  # type: ignore[assignment]

@@ -4,7 +4,6 @@ summary, and bad input."""
 import math
 import pickle
 import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -83,58 +82,32 @@ def test_the_scenario_round_trips_through_toml_and_pickle() -> None:
         assert pickle.loads(pickle.dumps(f)).base_dir == PAPER_TOML.parent
 
 
-def test_stepping_releases_the_gil() -> None:
-    """While one thread is in step(n), the interpreter runs other threads' Python code."""
-    sim = dhm.Simulation(dhm.Scenario.builtin(), 0)
-    worker = threading.Thread(target=sim.step, args=(1000,))
-    count = 0
+def test_python_code_runs_while_a_simulation_steps() -> None:
+    """`step(n)` releases the GIL: while one thread is inside one long `step` call, another runs
+    Python code. The observer sees the simulation mid-step: it is then borrowed by `step`, so
+    reading it raises pyo3's "already mutably borrowed" error, which can only happen while
+    `step` runs. With the GIL held for the call the observer would never run then (zero
+    sightings, whatever the load of the machine). A simulation stepped in a thread gives the same
+    rows as one stepped alone."""
+    scenario = dhm.Scenario.builtin()
+    sim, alone = dhm.Simulation(scenario, 0), dhm.Simulation(scenario, 0)
+    n = 3000
+    rows: list[np.ndarray] = []
+    worker = threading.Thread(target=lambda: rows.append(sim.step(n)))
+    mid_step = 0
     worker.start()
     while worker.is_alive():
-        count += 1
+        try:
+            sim.steps_taken
+        except RuntimeError as e:
+            assert "borrowed" in str(e), e
+            mid_step += 1
     worker.join()
-    assert count > 10_000, f"the main thread ran {count} loop iterations while the other stepped"
-    assert sim.steps_taken == 1000
-
-
-def concurrency_ratio(scenario: dhm.Scenario, n: int) -> tuple[float, float]:
-    """Wall times of n steps of one simulation alone and of two simulations in two threads, all
-    from the end of the settling (the same work)."""
-    alone, a, b = (dhm.Simulation(scenario, 0) for _ in range(3))
-    t0 = time.perf_counter()
-    alone.step(n)
-    t_alone = time.perf_counter() - t0
-    barrier = threading.Barrier(3)
-    out: dict[int, np.ndarray] = {}
-
-    def work(i: int, sim: dhm.Simulation) -> None:
-        barrier.wait()
-        out[i] = sim.step(n)
-
-    threads = [threading.Thread(target=work, args=(i, s)) for i, s in enumerate((a, b))]
-    for t in threads:
-        t.start()
-    barrier.wait()
-    t0 = time.perf_counter()
-    for t in threads:
-        t.join()
-    t_both = time.perf_counter() - t0
-    assert np.array_equal(out[0].view(np.uint64), out[1].view(np.uint64)), "the same condition, the same rows"
-    assert a.time == pytest.approx(n * scenario.step_s) and a.steps_taken == n
-    return t_alone, t_both
-
-
-def test_two_simulations_in_two_threads_take_about_as_long_as_one() -> None:
-    """The machine has 2 cores: with the GIL released, two threads stepping 2000 steps each take
-    less than 1.6 times one alone (best of three attempts, against a busy machine)."""
-    scenario = dhm.Scenario.builtin()
-    attempts = []
-    for _ in range(3):
-        t_alone, t_both = concurrency_ratio(scenario, 2000)
-        attempts.append(f"alone {t_alone:.3f} s, two threads {t_both:.3f} s ({t_both / t_alone:.2f}x)")
-        print(f"\n2000 steps: {attempts[-1]}")
-        if t_both < 1.6 * t_alone:
-            return
-    pytest.fail("two threads took >= 1.6x one alone: " + "; ".join(attempts))
+    assert sim.steps_taken == n and sim.time == pytest.approx(n * scenario.step_s)
+    # One sighting proves the release; a thousand show the observer ran freely.
+    assert mid_step >= 1000, f"the observer saw the simulation mid-step {mid_step} times"
+    want = alone.step(n)
+    assert np.array_equal(rows[0].view(np.uint64), want.view(np.uint64)), "the same condition, the same rows"
 
 
 def test_the_summary_is_that_of_the_rust_example(short_run: dhm.Run) -> None:

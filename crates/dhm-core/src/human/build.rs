@@ -1,6 +1,7 @@
-//! Building a [`Human`]: the limb controllers and their gains sized from the body's inertia in
-//! the rest posture, the torso and neck posture gains, the passive joint limits, and the torso
-//! prism of the arms' IK from the subject's data.
+//! Building a [`Human`] ([`HumanBuilder`]): the body from its data and subject, the limb
+//! controllers and their gains sized from the body's inertia in the rest posture, the torso and
+//! neck posture gains, the passive joint limits, and the torso prism of the arms' IK from the
+//! subject's data.
 
 use super::integrate::{Integrator, Stages};
 use super::layout::StateLayout;
@@ -10,7 +11,7 @@ use super::{Human, HumanError, HumanState, SeatMotion};
 use crate::algo;
 use crate::anthropometry::{BodyData, HumanModel, Subject};
 use crate::control::{ControlParams, LimbGains};
-use crate::ik::{IkSettings, LimbIk, TorsoPrism};
+use crate::ik::{IkError, IkSettings, LimbIk, TorsoPrism};
 use crate::math::{DVec, Real, Vec3, Vec7};
 use crate::model::BaseMotion;
 use crate::spatial::Force;
@@ -19,18 +20,200 @@ fn dim(e: crate::DimError) -> HumanError {
     HumanError::Dim { what: e.what, expected: e.expected, got: e.got }
 }
 
-impl Human {
-    /// The built-in 50th-percentile male with the control and IK parameters of its data file.
-    pub fn builtin() -> Result<Self, HumanError> {
-        let data = BodyData::builtin_male()?;
-        let hm = HumanModel::build(&data, &Subject::default_for(&data))?;
-        Self::new(hm, ControlParams::from_table(&data.control)?, IkSettings::from_table(&data.ik).map_err(HumanError::IkSettings)?)
+/// Where the body comes from.
+#[derive(Clone, Debug)]
+enum Body {
+    /// A body data file (the built-in one if `None`), built for a subject (the file's if `None`).
+    Data { data: Option<BodyData>, subject: Option<Subject> },
+    /// A model already built.
+    Model(Box<HumanModel>),
+}
+
+/// Typed parameters and/or table keys of one parameter table (`[control]` or `[ik]`).
+#[derive(Clone, Debug, Default)]
+struct Table<T> {
+    typed: Option<T>,
+    keys: toml::Table,
+}
+
+/// The one way to build a [`Human`]: every setting has a default, so
+/// `Human::builder().build()` is the built-in 50th-percentile male with the parameters of its
+/// data file, integrated by [`Integrator::default`].
+///
+/// ```
+/// use dhm_core::{Human, Integrator, Subject, Sex};
+/// let human = Human::builder()
+///     .subject(Subject { stature_m: 1.62, mass_kg: 58.0, sex: Sex::Male })
+///     .control_table(toml::toml! { reaction_time_s = 0.15 })
+///     .integrator(Integrator::Rk4)
+///     .ik_every(2)
+///     .build()?;
+/// assert_eq!(human.params().reaction_time_s, 0.15);
+/// # Ok::<(), dhm_core::HumanError>(())
+/// ```
+///
+/// The `[control]` and `[ik]` parameters are, in this order: the body data file's tables (a
+/// [`HumanModel`] given with [`Self::human_model`] keeps none: the defaults), replaced by typed
+/// parameters if given ([`Self::control`], [`Self::ik`]), then the keys of
+/// [`Self::control_table`], [`Self::ik_table`] merged over them key by key (nested tables too).
+/// Unknown keys, wrong types and values out of range are errors of [`Self::build`].
+#[derive(Clone, Debug)]
+#[must_use = "a builder does nothing until `build` is called"]
+pub struct HumanBuilder {
+    body: Body,
+    rest_posture: Option<String>,
+    control: Table<ControlParams>,
+    ik: Table<IkSettings>,
+    integrator: Integrator,
+    ik_every: u64,
+}
+
+impl Default for HumanBuilder {
+    fn default() -> Self {
+        Self {
+            body: Body::Data { data: None, subject: None },
+            rest_posture: None,
+            control: Table::default(),
+            ik: Table::default(),
+            integrator: Integrator::default(),
+            ik_every: 1,
+        }
+    }
+}
+
+/// `over` merged key by key into `base` (nested tables merged too).
+fn merge(base: &mut toml::Table, over: &toml::Table) {
+    for (k, v) in over {
+        match (base.get_mut(k), v) {
+            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
+            _ => {
+                base.insert(k.clone(), v.clone());
+            }
+        }
+    }
+}
+
+impl<T: serde::Serialize> Table<T> {
+    /// The table to parse: the typed parameters as a table (or, without them, the body file's
+    /// table `file`) with the keys merged over it.
+    fn resolve(&self, file: &toml::Table) -> Result<toml::Table, toml::ser::Error> {
+        let mut table = match &self.typed {
+            Some(t) => toml::Table::try_from(t)?,
+            None => file.clone(),
+        };
+        merge(&mut table, &self.keys);
+        Ok(table)
+    }
+}
+
+impl HumanBuilder {
+    /// The body data (segments, joints, postures, `[control]`, `[ik]`); default the built-in
+    /// 50th-percentile male file ([`BodyData::builtin_male`]). Replaces a [`Self::human_model`].
+    pub fn body_data(mut self, data: BodyData) -> Self {
+        let subject = match self.body {
+            Body::Data { subject, .. } => subject,
+            Body::Model(_) => None,
+        };
+        self.body = Body::Data { data: Some(data), subject };
+        self
+    }
+    /// The subject (stature, mass, sex) the body data is scaled to; default the data file's
+    /// `[subject]` ([`Subject::default_for`]). Replaces a [`Self::human_model`].
+    pub fn subject(mut self, subject: Subject) -> Self {
+        let data = match self.body {
+            Body::Data { data, .. } => data,
+            Body::Model(_) => None,
+        };
+        self.body = Body::Data { data, subject: Some(subject) };
+        self
+    }
+    /// A body already built (by [`HumanModel::build`]), in place of body data and subject. It
+    /// keeps no parameter tables: `[control]` and `[ik]` are the defaults unless given here.
+    pub fn human_model(mut self, model: HumanModel) -> Self {
+        self.body = Body::Model(Box::new(model));
+        self
+    }
+    /// The rest posture by name, one of the data file's postures; default the model's
+    /// ([`HumanModel::rest_posture`]). The human starts in it, and the gains are sized in it.
+    pub fn rest_posture(mut self, name: impl Into<String>) -> Self {
+        self.rest_posture = Some(name.into());
+        self
+    }
+    /// Typed controller parameters, in place of the body file's `[control]` table.
+    pub fn control(mut self, params: ControlParams) -> Self {
+        self.control.typed = Some(params);
+        self
+    }
+    /// `[control]` keys merged over the body file's table (or over [`Self::control`]); calls
+    /// accumulate.
+    pub fn control_table(mut self, keys: toml::Table) -> Self {
+        merge(&mut self.control.keys, &keys);
+        self
+    }
+    /// Typed IK settings, in place of the body file's `[ik]` table.
+    pub fn ik(mut self, settings: IkSettings) -> Self {
+        self.ik.typed = Some(settings);
+        self
+    }
+    /// `[ik]` keys merged over the body file's table (or over [`Self::ik`]); calls accumulate.
+    pub fn ik_table(mut self, keys: toml::Table) -> Self {
+        merge(&mut self.ik.keys, &keys);
+        self
+    }
+    /// The integrator of [`Human::step`]; default [`Integrator::default`].
+    pub fn integrator(mut self, integrator: Integrator) -> Self {
+        self.integrator = integrator;
+        self
+    }
+    /// The IK runs every `n` steps, a limb holding its last solution in between (n ≥ 1;
+    /// default 1).
+    pub fn ik_every(mut self, n: u64) -> Self {
+        self.ik_every = n;
+        self
     }
 
-    /// Assembles a human from a built model and parameters; starts at rest in the model's rest
-    /// posture ([`HumanModel::q_rest`]) on a seat at rest in gravity −9.81 m/s² along z, with
-    /// K_a = D_a = 0 and every filter settled.
-    pub fn new(hm: HumanModel, params: ControlParams, ik_settings: IkSettings) -> Result<Self, HumanError> {
+    /// Builds the human: at rest in the rest posture on a seat at rest in gravity −9.81 m/s²
+    /// along z, with K_a = D_a = 0 and every filter settled.
+    pub fn build(self) -> Result<Human, HumanError> {
+        if self.ik_every == 0 {
+            return Err(HumanError::Invalid { arg: "ik_every", why: "must be >= 1, got 0".into() });
+        }
+        let (mut hm, control_file, ik_file) = match self.body {
+            Body::Data { data, subject } => {
+                let data = match data {
+                    Some(d) => d,
+                    None => BodyData::builtin_male()?,
+                };
+                let subject = subject.unwrap_or_else(|| Subject::default_for(&data));
+                (HumanModel::build(&data, &subject)?, data.control, data.ik)
+            }
+            Body::Model(hm) => (*hm, toml::Table::new(), toml::Table::new()),
+        };
+        if let Some(name) = &self.rest_posture {
+            hm.set_rest_posture(name)?;
+        }
+        let control = self.control.resolve(&control_file).map_err(|e| HumanError::Toml(e.to_string()))?;
+        let params = ControlParams::from_table(&control)?;
+        let ik = self.ik.resolve(&ik_file).map_err(|e| HumanError::IkSettings(IkError::Settings(e.to_string())))?;
+        let ik = IkSettings::from_table(&ik).map_err(HumanError::IkSettings)?;
+        Human::assemble(hm, params, ik, self.integrator, self.ik_every)
+    }
+}
+
+impl Human {
+    /// A builder with every setting at its default ([`HumanBuilder`]).
+    pub fn builder() -> HumanBuilder {
+        HumanBuilder::default()
+    }
+
+    /// The built-in 50th-percentile male with the parameters of its data file and the default
+    /// integrator: shorthand for `Human::builder().build()`.
+    pub fn builtin() -> Result<Self, HumanError> {
+        Self::builder().build()
+    }
+
+    /// Assembles a human from a built model and validated parameters.
+    fn assemble(hm: HumanModel, params: ControlParams, ik_settings: IkSettings, integrator: Integrator, ik_every: u64) -> Result<Self, HumanError> {
         params.validate().map_err(|(key, why)| HumanError::Param { key, why })?;
         let model = &hm.model;
         for name in params.stiffness_nm_per_rad.keys().chain(params.damping_nms_per_rad.keys()) {
@@ -102,8 +285,8 @@ impl Human {
             passive_k,
             passive_d,
             params,
-            integrator: Integrator::Rk4,
-            ik_every: 1,
+            integrator,
+            ik_every,
             state: HumanState { t: 0.0, steps: 0, x: DVec::zeros(layout.len), q_ik: q0.clone() },
             layout,
             out: HumanOutputs::zeros(nv),

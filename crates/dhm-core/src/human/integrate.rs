@@ -5,12 +5,14 @@ use crate::spatial::Force;
 use serde::{Deserialize, Serialize};
 use std::ops::Range;
 
-/// Time integrator of [`super::Human::step`].
+/// Time integrator of [`super::Human::step`]. The default, [`Self::HeunHeldBody`], is the one
+/// the accuracy study validated against a reference run (RK4 at a quarter of the step) at the
+/// cost of one ABA per step; every entry point (Rust, Python, a scenario without an
+/// `integrator` key) uses it unless told otherwise.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Integrator {
-    /// Classical fixed-step Runge–Kutta of order 4 (default).
-    #[default]
+    /// Classical fixed-step Runge–Kutta of order 4: four evaluations (four ABAs) per step.
     Rk4,
     /// Semi-implicit (symplectic) Euler: v += dt·q̈, then q += dt·v; other states explicit Euler.
     SemiImplicitEuler,
@@ -31,8 +33,30 @@ pub enum Integrator {
     /// the first the skeleton's kinematics, its inertia and bias forces (`q̈₂ = q̈₁ + M⁻¹ (τ₂ −
     /// τ₁)`, M at the first stage's q), the external wrenches and the limbs' measured inputs. What is held changes with
     /// the posture and its rates (the body's own time scales); what is stiff at 1 kHz (the
-    /// joints' damping, the passive limits) is in the torques.
+    /// joints' damping, the passive limits) is in the torques. The default.
+    #[default]
     HeunHeldBody,
+}
+
+impl Integrator {
+    /// Every integrator, in the order of the type.
+    pub const ALL: [Integrator; 5] = [Self::Rk4, Self::SemiImplicitEuler, Self::Heun, Self::Split, Self::HeunHeldBody];
+
+    /// The name of a data file's `integrator` key (`"rk4"`, `"heun_held_body"`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Rk4 => "rk4",
+            Self::SemiImplicitEuler => "semi_implicit_euler",
+            Self::Heun => "heun",
+            Self::Split => "split",
+            Self::HeunHeldBody => "heun_held_body",
+        }
+    }
+
+    /// The integrator of a name ([`Self::name`]); `None` for an unknown one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|i| i.name() == name)
+    }
 }
 
 /// Which evaluation of a step [`Integrator::advance`] asks the derivative for.
@@ -260,5 +284,20 @@ mod tests {
             let ed = (ed0 - w * (ed0 + w * e0) * t) * (-w * t).exp();
             assert!((x[j] - c - e).abs() < 1e-12 && (x[7 + j] - ed).abs() < 1e-10, "lane {j}: {} {} vs {} {}", x[j] - c, x[7 + j], e, ed);
         }
+    }
+
+    #[test]
+    fn names_are_those_of_the_data_files() {
+        #[derive(serde::Deserialize, serde::Serialize)]
+        struct File {
+            integrator: Integrator,
+        }
+        for i in Integrator::ALL {
+            let text = toml::to_string(&File { integrator: i }).unwrap();
+            assert_eq!(text.trim(), format!("integrator = \"{}\"", i.name()));
+            assert_eq!(Integrator::from_name(i.name()), Some(i));
+        }
+        assert_eq!(Integrator::from_name("euler"), None);
+        assert_eq!(Integrator::default(), Integrator::HeunHeldBody);
     }
 }

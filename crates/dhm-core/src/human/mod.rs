@@ -57,7 +57,10 @@ mod integrate;
 mod layout;
 mod limb;
 mod outputs;
+#[cfg(test)]
+mod tests;
 
+pub use build::HumanBuilder;
 pub use inputs::{ExternalWrench, FrameKey, SeatMotion, StepInputs};
 pub use integrate::Integrator;
 pub use outputs::{HumanOutputs, LimbOutputs};
@@ -105,6 +108,14 @@ pub enum HumanError {
     /// A `[control]` table could not be read.
     #[error("[control] table: {0}")]
     Toml(String),
+    /// A construction argument is out of range.
+    #[error("{arg}: {why}")]
+    Invalid {
+        /// The argument.
+        arg: &'static str,
+        /// What is wrong.
+        why: String,
+    },
     /// A non-finite number in an input or the state.
     #[error("non-finite value in {what} at index {index}")]
     NonFinite {
@@ -226,19 +237,20 @@ impl Human {
     pub fn limb_gains(&self, limb: Limb) -> &LimbGains {
         &self.limbs[Limb::ALL.iter().position(|&l| l == limb).unwrap_or(0)].gains
     }
-    /// Selects the integrator.
-    pub fn set_integrator(&mut self, integrator: Integrator) {
-        self.integrator = integrator;
+    /// The integrator of [`Self::step`] ([`HumanBuilder::integrator`]).
+    pub fn integrator(&self) -> Integrator {
+        self.integrator
     }
-    /// Runs the IK every `n` steps (n ≥ 1; default 1).
-    pub fn set_ik_every(&mut self, n: u64) {
-        self.ik_every = n.max(1);
+    /// The IK runs every this many steps ([`HumanBuilder::ik_every`]).
+    pub fn ik_every(&self) -> u64 {
+        self.ik_every
     }
     /// The current state (save it to restore later).
     pub fn state(&self) -> &HumanState {
         &self.state
     }
-    /// Restores a saved state.
+    /// Restores a saved state. Every part is checked (sizes, then `t`, `x` and `q_ik` finite)
+    /// before anything changes: on an error the human is as it was.
     pub fn set_state(&mut self, state: HumanState) -> Result<(), HumanError> {
         if state.x.len() != self.layout.len {
             return Err(HumanError::Dim { what: "state.x", expected: self.layout.len, got: state.x.len() });
@@ -246,12 +258,19 @@ impl Human {
         if state.q_ik.len() != self.layout.nv {
             return Err(HumanError::Dim { what: "state.q_ik", expected: self.layout.nv, got: state.q_ik.len() });
         }
+        if !state.t.is_finite() {
+            return Err(HumanError::NonFinite { what: "state.t".into(), index: 0 });
+        }
         if let Some(i) = state.x.iter().position(|v| !v.is_finite()) {
             return Err(HumanError::NonFinite { what: format!("state.x ({})", self.state_name(i)), index: i });
         }
+        if let Some(i) = state.q_ik.iter().position(|v| !v.is_finite()) {
+            return Err(HumanError::NonFinite { what: format!("state.q_ik ({})", self.hm.model.dof_joint(i).name), index: i });
+        }
         for l in &mut self.limbs {
             let q7: [Real; 7] = std::array::from_fn(|j| state.q_ik[l.chain.dofs[j]]);
-            l.ik.set_q_ref(&q7).map_err(|source| HumanError::Ik { limb: l.chain.limb, source })?;
+            // Seven finite entries, checked above: this cannot fail.
+            let _ = l.ik.set_q_ref(&q7);
         }
         self.state = state;
         self.update_kinematics();

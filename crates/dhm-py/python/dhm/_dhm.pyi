@@ -212,6 +212,7 @@ __all__ += ["Human", "SeatMotion", "HumanState", "HumanOutputs", "LimbOutputs"]
 
 # A value of a `[control]` / `[ik]` parameter table.
 _TomlValue: TypeAlias = str | int | float | bool | Sequence[_TomlValue] | Mapping[str, _TomlValue]
+_Integrator: TypeAlias = Literal["heun_held_body", "rk4", "heun", "semi_implicit_euler", "split"]
 _IkStatus: TypeAlias = Literal["converged", "iteration_limit", "out_of_reach"]
 
 @final
@@ -358,7 +359,8 @@ class Human:
     """A human with IK and motor control of the four limbs, stepped with the seat's motion.
 
     `control` / `ik`: the `[control]` / `[ik]` parameters as a mapping or TOML text, merged key by
-    key over the body file's tables. Picklable (construction arguments + state), bit for bit.
+    key over the body file's tables. `integrator` (None: 'heun_held_body', the default) and
+    `ik_every` are also settable properties. Picklable (construction arguments + state), bit for bit.
     """
 
     def __new__(
@@ -370,6 +372,8 @@ class Human:
         rest_posture: str | None = None,
         control: Mapping[str, _TomlValue] | str | None = None,
         ik: Mapping[str, _TomlValue] | str | None = None,
+        integrator: _Integrator | None = None,
+        ik_every: int = 1,
     ) -> Human: ...
     @property
     def model(self) -> Model:
@@ -387,17 +391,17 @@ class Human:
     def v(self) -> NDArray[np.float64]:
         """Joint rates now [rad/s], shape (nv,)."""
     @property
-    def integrator(self) -> Literal["rk4", "heun", "heun_held_body", "semi_implicit_euler", "split"]:
-        """The integrator."""
+    def integrator(self) -> _Integrator:
+        """The integrator of `step` (default 'heun_held_body'); setting it keeps the state."""
+    @integrator.setter
+    def integrator(self, name: _Integrator) -> None: ...
     @property
     def ik_every(self) -> int:
-        """The IK runs every `ik_every` steps."""
+        """The IK runs every `ik_every` steps (≥ 1, default 1); setting it keeps the state."""
+    @ik_every.setter
+    def ik_every(self, n: int) -> None: ...
     def reset(self, seat: SeatMotion | None = None) -> None:
         """Resets to rest in the rest posture at t = 0, filters settled on `seat` (default: at rest in gravity)."""
-    def set_integrator(self, integrator: Literal["rk4", "heun", "heun_held_body", "semi_implicit_euler", "split"]) -> None:
-        """Selects the integrator (default 'rk4')."""
-    def set_ik_every(self, n: int) -> None:
-        """Runs the IK every `n` steps (n ≥ 1)."""
     def step(
         self,
         dt: float,
@@ -436,10 +440,12 @@ class Human:
             str | None,
             dict[str, _TomlValue] | None,
             dict[str, _TomlValue] | None,
+            _Integrator,
+            int,
         ],
-        tuple[HumanState, str, int],
+        HumanState,
     ]: ...
-    def __setstate__(self, state: tuple[HumanState, str, int]) -> None: ...
+    def __setstate__(self, state: HumanState) -> None: ...
 
 # --- end human ---
 

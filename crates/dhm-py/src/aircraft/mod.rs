@@ -493,6 +493,16 @@ impl StateDerivative {
     fn air(&self) -> Option<AirData> {
         self.inner.air.map(|a| AirData { inner: a })
     }
+    fn __repr__(&self) -> String {
+        let d = &self.inner;
+        format!(
+            "StateDerivative(position_dot_ned={:?} m/s, velocity_dot_body={:?} m/s², omega_dot_body={:?} rad/s², alpha_dot={} rad/s)",
+            d.position_dot_ned.as_slice(),
+            d.velocity_dot_body.as_slice(),
+            d.omega_dot_body.as_slice(),
+            d.alpha_dot_rad_s
+        )
+    }
 }
 
 #[pymethods]
@@ -531,6 +541,13 @@ impl AirData {
     #[getter]
     fn density_kg_m3(&self) -> f64 {
         self.inner.density_kg_m3
+    }
+    fn __repr__(&self) -> String {
+        let a = &self.inner;
+        format!(
+            "AirData(airspeed={:.4} m/s, alpha={:.6} rad, beta={:.6} rad, dynamic_pressure={:.2} Pa, mach={:.4}, density={:.5} kg/m³)",
+            a.airspeed_mps, a.alpha_rad, a.beta_rad, a.dynamic_pressure_pa, a.mach, a.density_kg_m3
+        )
     }
 }
 

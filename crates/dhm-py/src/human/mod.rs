@@ -4,7 +4,7 @@
 //!
 //! | Python | Rust |
 //! | --- | --- |
-//! | `Human(stature_m, mass_kg, sex, body_toml, rest_posture, control, ik)` | `Human::new(HumanModel, ControlParams, IkSettings)` |
+//! | `Human(stature_m, mass_kg, sex, body_toml, rest_posture, control, ik, integrator, ik_every)` | `Human::builder()…build()` |
 //! | `Human.step(dt, seat, targets, wrenches, sensed)` | `Human::step(dt, &StepInputs)` |
 //! | `SeatMotion`, `HumanState`, `HumanOutputs`, `LimbOutputs` | the types of the same names |
 //!
@@ -16,14 +16,12 @@ mod outputs;
 mod tables;
 
 pub use outputs::{HumanOutputs, LimbOutputs};
-use tables::{merge, py_dict, table_arg};
+use tables::{py_dict, table_arg};
 
-use crate::algo::{body_data, human_model, Model};
+use crate::algo::{body_data, sex_name, subject, Model};
 use crate::convert::{array1, array1_like, array2_like, finite, finite_vector, motion_array, pose, pose_array};
 use crate::errors::{error, Kind, PyResultExt};
-use dhm_core::control::ControlParams;
 use dhm_core::human::{self as core, ExternalWrench, FrameKey, Integrator, StepInputs};
-use dhm_core::ik::IkSettings;
 use dhm_core::math::Vec3;
 use dhm_core::spatial::{Force, SpatialTransform};
 use dhm_core::FrameId;
@@ -272,14 +270,18 @@ struct Args {
     ik: Option<toml::Table>,
 }
 
-fn integrator_name(i: Integrator) -> &'static str {
-    match i {
-        Integrator::Rk4 => "rk4",
-        Integrator::SemiImplicitEuler => "semi_implicit_euler",
-        Integrator::Split => "split",
-        Integrator::Heun => "heun",
-        Integrator::HeunHeldBody => "heun_held_body",
-    }
+/// An integrator by its name (`Integrator::name`).
+fn integrator(name: &str) -> PyResult<Integrator> {
+    Integrator::from_name(name).ok_or_else(|| {
+        let names: Vec<String> = Integrator::ALL.iter().map(|i| format!("'{}'", i.name())).collect();
+        let (last, rest) = names.split_last().map_or(("", &[][..]), |(l, r)| (l.as_str(), r));
+        error(Kind::Data, format!("integrator: expected {} or {last}, got '{name}'", rest.join(", ")))
+    })
+}
+
+/// The IK rate from Python: an int ≥ 1.
+fn ik_every(n: i64) -> PyResult<u64> {
+    u64::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(|| error(Kind::Data, format!("ik_every: must be >= 1, got {n}")))
 }
 
 /// A human with IK and motor control of the four limbs and posture control of torso and neck,
@@ -291,58 +293,56 @@ fn integrator_name(i: Integrator) -> &'static str {
 /// file or a body data file's TOML text) are those of `Model.human`. `control` and `ik` are the
 /// `[control]` and `[ik]` parameters as a dict (str, int, float, bool, dict, list values) or as
 /// TOML text, merged key by key (nested tables too) over the body file's tables; unknown keys
-/// and wrong types raise `DataError`. It starts at rest in the rest posture on a seat at rest in
-/// gravity (0, 0, −9.81), with K_a = D_a = 0 and every filter settled. Picklable: the
-/// construction arguments and the state, so that a restored human continues bit for bit.
+/// and wrong types raise `DataError`. `integrator` (default `'heun_held_body'`, the one the
+/// accuracy study validated) and `ik_every` (default 1) are also settable properties. It starts
+/// at rest in the rest posture on a seat at rest in gravity (0, 0, −9.81), with K_a = D_a = 0
+/// and every filter settled. Picklable: the construction arguments and the state, so that a
+/// restored human continues bit for bit.
 #[pyclass(module = "dhm._dhm")]
 pub struct Human {
     inner: dhm_core::Human,
     model: Py<Model>,
     args: Args,
-    integrator: Integrator,
-    ik_every: u64,
+    /// The outputs of the last step of the human `inner` replaced (setting `integrator` or
+    /// `ik_every` builds a new one), until the next step.
+    carried: Option<core::HumanOutputs>,
 }
 
 impl Human {
-    fn build(py: Python<'_>, args: Args) -> PyResult<Self> {
+    /// The core human of `args`.
+    fn core(args: &Args, integrator: Integrator, ik_every: u64) -> PyResult<dhm_core::Human> {
         let data = body_data(args.body_toml.as_deref())?;
-        let hm = human_model(args.stature_m, args.mass_kg, args.sex.as_deref(), args.body_toml.as_deref(), args.rest_posture.as_deref())?;
-        let (mut control, mut ik) = (data.control.clone(), data.ik.clone());
+        let subject = subject(&data, args.stature_m, args.mass_kg, args.sex.as_deref())?;
+        let mut b = dhm_core::Human::builder().body_data(data).subject(subject).integrator(integrator).ik_every(ik_every);
+        if let Some(p) = &args.rest_posture {
+            b = b.rest_posture(p.clone());
+        }
         if let Some(c) = &args.control {
-            merge(&mut control, c);
+            b = b.control_table(c.clone());
         }
         if let Some(i) = &args.ik {
-            merge(&mut ik, i);
+            b = b.ik_table(i.clone());
         }
-        let params = ControlParams::from_table(&control).py()?;
-        let settings = IkSettings::from_table(&ik).map_err(dhm_core::HumanError::IkSettings).py()?;
-        let model = Py::new(py, Model { inner: hm.model.clone(), human: Some(hm.clone()) })?;
-        let inner = dhm_core::Human::new(hm, params, settings).py()?;
-        Ok(Self { inner, model, args, integrator: Integrator::Rk4, ik_every: 1 })
+        b.build().py()
     }
 
-    /// Checks a state against this human (sizes, finiteness) so that `set_state` cannot fail
-    /// half-way.
-    fn check_state(&self, s: &core::HumanState) -> PyResult<()> {
-        let (len, nv) = (self.inner.state().x.len(), self.inner.model().nv());
-        if s.x.len() != len {
-            return Err(error(Kind::Shape, format!("state.x: expected length {len}, got {}", s.x.len())));
+    /// Replaces the core human by one with another integrator or IK rate, in the same state.
+    fn rebuild(&mut self, integrator: Integrator, ik_every: u64) -> PyResult<()> {
+        if (integrator, ik_every) == (self.inner.integrator(), self.inner.ik_every()) {
+            return Ok(());
         }
-        if s.q_ik.len() != nv {
-            return Err(error(Kind::Shape, format!("state.q_ik: expected length {nv}, got {}", s.q_ik.len())));
-        }
-        finite("state.t", &[s.t])?;
-        if let Some(i) = s.x.iter().position(|v| !v.is_finite()) {
-            return Err(error(Kind::NonFinite, format!("state.x ({}): non-finite value {} at index {i}", self.inner.state_name(i), s.x[i])));
-        }
-        finite("state.q_ik", s.q_ik.as_slice())
+        let mut next = Self::core(&self.args, integrator, ik_every)?;
+        next.set_state(self.inner.state().clone()).py()?;
+        let last = std::mem::replace(&mut self.inner, next);
+        self.carried.get_or_insert_with(|| last.outputs().clone());
+        Ok(())
     }
 }
 
 #[pymethods]
 impl Human {
     #[new]
-    #[pyo3(signature = (stature_m=None, mass_kg=None, sex=None, body_toml=None, rest_posture=None, control=None, ik=None))]
+    #[pyo3(signature = (stature_m=None, mass_kg=None, sex=None, body_toml=None, rest_posture=None, control=None, ik=None, integrator=None, ik_every=1))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -353,10 +353,17 @@ impl Human {
         rest_posture: Option<String>,
         control: Option<&Bound<'_, PyAny>>,
         ik: Option<&Bound<'_, PyAny>>,
+        integrator: Option<&str>,
+        ik_every: i64,
     ) -> PyResult<Self> {
         let control = control.map(|c| table_arg("control", c)).transpose()?;
         let ik = ik.map(|i| table_arg("ik", i)).transpose()?;
-        Self::build(py, Args { stature_m, mass_kg, sex, body_toml, rest_posture, control, ik })
+        let args = Args { stature_m, mass_kg, sex, body_toml, rest_posture, control, ik };
+        let integrator = integrator.map_or(Ok(Integrator::default()), self::integrator)?;
+        let inner = Self::core(&args, integrator, self::ik_every(ik_every)?)?;
+        let hm = inner.human_model().clone();
+        let model = Py::new(py, Model { inner: hm.model.clone(), human: Some(hm) })?;
+        Ok(Self { inner, model, args, carried: None })
     }
 
     /// The human's kinematic tree (a `Model` of the built-in human: frame names, limits, …).
@@ -384,15 +391,30 @@ impl Human {
     fn v<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         PyArray1::from_iter(py, self.inner.v().iter().copied())
     }
-    /// The integrator: `'rk4'` (default) or `'semi_implicit_euler'`.
+    /// The integrator of `step`: `'heun_held_body'` (the default: Heun for every torque and
+    /// controller state, the skeleton's kinematics, inertia and bias forces held over the second
+    /// evaluation; one ABA per step), `'rk4'` (classical Runge–Kutta 4; four ABAs), `'heun'`
+    /// (Runge–Kutta 2: the second evaluation with each limb's inverse-dynamics feed-forward held
+    /// from the first), `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit
+    /// Euler) or `'split'` (one evaluation: the skeleton semi-implicit, the linear filters exact for
+    /// inputs held over the step, K_a and D_a explicit Euler). Setting it keeps the state.
     #[getter]
-    fn integrator(&self) -> &'static str {
-        integrator_name(self.integrator)
+    fn get_integrator(&self) -> &'static str {
+        self.inner.integrator().name()
     }
-    /// The IK runs every `ik_every` steps (default 1).
+    #[setter]
+    fn set_integrator(&mut self, name: &str) -> PyResult<()> {
+        self.rebuild(integrator(name)?, self.inner.ik_every())
+    }
+    /// The IK runs every `ik_every` steps (≥ 1; default 1); between IK calls a limb holds its
+    /// last solution. Setting it keeps the state.
     #[getter]
-    fn ik_every(&self) -> u64 {
-        self.ik_every
+    fn get_ik_every(&self) -> u64 {
+        self.inner.ik_every()
+    }
+    #[setter]
+    fn set_ik_every(&mut self, n: i64) -> PyResult<()> {
+        self.rebuild(self.inner.integrator(), ik_every(n)?)
     }
 
     /// Resets to rest in the rest posture at t = 0, every filter settled on `seat` (default: at
@@ -401,40 +423,6 @@ impl Human {
     fn reset(&mut self, seat: Option<&SeatMotion>) {
         let seat = seat.map_or(core::SeatMotion::at_rest(GRAVITY), |s| s.inner);
         self.inner.reset(&seat);
-    }
-
-    /// Selects the integrator: `'rk4'` (classical Runge–Kutta 4, the default), `'heun'`
-    /// (Runge–Kutta 2: two evaluations per step, the second with each limb's inverse-dynamics
-    /// feed-forward held from the first), `'heun_held_body'` (Heun for every torque and controller
-    /// state, the skeleton's kinematics, inertia and bias forces held over the second evaluation:
-    /// one ABA per step), `'semi_implicit_euler'` (v += dt q̈, then q += dt v; other states explicit Euler) or
-    /// `'split'` (one evaluation per step: the skeleton semi-implicit, the linear filters exact
-    /// for inputs held over the step, K_a and D_a explicit Euler).
-    fn set_integrator(&mut self, integrator: &str) -> PyResult<()> {
-        self.integrator = match integrator {
-            "rk4" => Integrator::Rk4,
-            "semi_implicit_euler" => Integrator::SemiImplicitEuler,
-            "split" => Integrator::Split,
-            "heun" => Integrator::Heun,
-            "heun_held_body" => Integrator::HeunHeldBody,
-            _ => {
-                return Err(error(
-                    Kind::Data,
-                    format!("integrator: expected 'rk4', 'heun', 'heun_held_body', 'semi_implicit_euler' or 'split', got '{integrator}'"),
-                ))
-            }
-        };
-        self.inner.set_integrator(self.integrator);
-        Ok(())
-    }
-
-    /// Runs the IK every `n` steps (n ≥ 1; default 1); between IK calls a limb holds its last
-    /// solution.
-    fn set_ik_every(&mut self, n: i64) -> PyResult<()> {
-        let n = u64::try_from(n).ok().filter(|&n| n >= 1).ok_or_else(|| error(Kind::Data, format!("ik_every: must be >= 1, got {n}")))?;
-        self.ik_every = n;
-        self.inner.set_ik_every(n);
-        Ok(())
     }
 
     /// Advances by `dt` \[s\] with the inputs held over the step and returns the outputs (at the
@@ -497,13 +485,14 @@ impl Human {
         let inputs = StepInputs::new(seat).with_targets(tg).with_wrenches(&ws).with_sensed(sn);
         let inner = &mut self.inner;
         let out = py.detach(|| inner.step(dt, &inputs).cloned()).py()?;
+        self.carried = None;
         Ok(HumanOutputs { inner: out })
     }
 
     /// The outputs of the last step (zeros before the first step; `set_state`, `reset` and
     /// unpickling do not restore them: they are those of the last step this object took).
     fn outputs(&self) -> HumanOutputs {
-        HumanOutputs { inner: self.inner.outputs().clone() }
+        HumanOutputs { inner: self.carried.as_ref().unwrap_or(self.inner.outputs()).clone() }
     }
 
     /// `seat_from_frame` now: the pose of a frame (name or index) in the seat frame, 4×4.
@@ -534,7 +523,6 @@ impl Human {
     /// Restores a saved state. Sizes (`ShapeError`) and finiteness (`NonFiniteError`) are checked
     /// first; on an error the human is unchanged.
     fn set_state(&mut self, state: &HumanState) -> PyResult<()> {
-        self.check_state(&state.inner)?;
         self.inner.set_state(state.inner.clone()).py()
     }
 
@@ -548,27 +536,43 @@ impl Human {
         Ok(self.inner.state_name(i))
     }
 
-    /// Pickling: the construction arguments, then (state, integrator, ik_every).
+    /// Pickling: the construction arguments (with the integrator and the IK rate), then the
+    /// state.
     #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>, (HumanState, &'static str, u64))> {
+    fn __reduce__<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyType>, Bound<'py, PyTuple>, HumanState)> {
         let a = &self.args;
         let table = |t: &Option<toml::Table>| t.as_ref().map(|t| py_dict(py, t)).transpose();
-        let args = (a.stature_m, a.mass_kg, a.sex.clone(), a.body_toml.clone(), a.rest_posture.clone(), table(&a.control)?, table(&a.ik)?);
-        Ok((py.get_type::<Self>(), args.into_pyobject(py)?, (self.state(), self.integrator(), self.ik_every)))
+        let args = (
+            a.stature_m,
+            a.mass_kg,
+            a.sex.clone(),
+            a.body_toml.clone(),
+            a.rest_posture.clone(),
+            table(&a.control)?,
+            table(&a.ik)?,
+            self.get_integrator(),
+            self.get_ik_every(),
+        );
+        Ok((py.get_type::<Self>(), args.into_pyobject(py)?, self.state()))
     }
 
-    /// Unpickling: restores `(state, integrator, ik_every)` from `__reduce__`.
-    fn __setstate__(&mut self, state: (PyRef<'_, HumanState>, String, i64)) -> PyResult<()> {
-        let (s, integrator, ik_every) = state;
-        self.check_state(&s.inner)?;
-        self.set_integrator(&integrator)?;
-        self.set_ik_every(ik_every)?;
-        self.inner.set_state(s.inner.clone()).py()
+    /// Unpickling: restores the state from `__reduce__`.
+    fn __setstate__(&mut self, state: PyRef<'_, HumanState>) -> PyResult<()> {
+        self.inner.set_state(state.inner.clone()).py()
     }
 
     fn __repr__(&self) -> String {
-        let s = &self.args;
-        format!("Human(stature_m={:?}, mass_kg={:?}, sex={:?}, t={}, nv={})", s.stature_m, s.mass_kg, s.sex, self.inner.state().t, self.nv())
+        let s = &self.inner.human_model().subject;
+        format!(
+            "Human(stature_m={}, mass_kg={}, sex='{}', integrator='{}', ik_every={}, t={}, nv={})",
+            s.stature_m,
+            s.mass_kg,
+            sex_name(s.sex),
+            self.get_integrator(),
+            self.get_ik_every(),
+            self.inner.state().t,
+            self.nv()
+        )
     }
 }
 

@@ -1,5 +1,5 @@
-//! The `[control]` and `[ik]` parameter tables of a `Human`: a Python dict or TOML text,
-//! merged key by key over the body file's, and back to a dict for pickling.
+//! The `[control]` and `[ik]` parameter tables of a `Human`: a Python dict or TOML text (the
+//! core's builder merges them over the body file's), and back to a dict for pickling.
 
 use super::items;
 use crate::errors::{error, Kind};
@@ -58,18 +58,6 @@ pub(super) fn table_arg(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<toml::Ta
     match (t.len(), t.get(name)) {
         (1, Some(toml::Value::Table(inner))) => Ok(inner.clone()),
         _ => Ok(t),
-    }
-}
-
-/// `over` merged key by key into `base` (nested tables merged too).
-pub(super) fn merge(base: &mut toml::Table, over: &toml::Table) {
-    for (k, v) in over {
-        match (base.get_mut(k), v) {
-            (Some(toml::Value::Table(b)), toml::Value::Table(o)) => merge(b, o),
-            _ => {
-                base.insert(k.clone(), v.clone());
-            }
-        }
     }
 }
 
