@@ -7,7 +7,7 @@ use dhm::cockpit::Grip;
 use dhm::core::algo;
 use dhm::core::math::{DVec, Vec3};
 use dhm::core::spatial::{Motion, SpatialTransform};
-use dhm::core::{BaseMotion, Human, HumanError, SeatMotion, StepInputs};
+use dhm::core::{BaseMotion, Human, HumanError, Integrator, SeatMotion, StepInputs};
 use dhm::rapier::{RapierCoupling, RapierError};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
@@ -100,7 +100,9 @@ fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
     w.colliders.insert_with_parent(ColliderBuilder::cuboid(half.x, half.y, half.z).mass(m_b), body, &mut w.bodies);
     let i_b = Matrix3::from_diagonal(&Vector3::new(half.y * half.y + half.z * half.z, half.x * half.x + half.z * half.z, half.x * half.x + half.y * half.y))
         * (m_b / 3.0);
-    let mut human = Human::builtin().unwrap();
+    // RK4: the default integrator's held rigid body leaves an O(dt/T) error in the reaction over
+    // a step (2.5 % of the peak here; crates/dhm-core/tests/host_interface.rs).
+    let mut human = Human::builder().integrator(Integrator::Rk4).build().unwrap();
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
     let rest = rest_targets(&mut human, Vec3::zeros());
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));

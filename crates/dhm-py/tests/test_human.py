@@ -232,6 +232,32 @@ def test_a_restored_state_repeats_the_run() -> None:
     assert h.state_name(0) == "q[lumbar_flex]" and h.state_name(2 * h.nv).startswith("RightArm")
 
 
+def test_the_default_integrator_is_the_validated_one_and_both_settings_are_properties() -> None:
+    h = dhm.Human()
+    assert h.integrator == "heun_held_body" and h.ik_every == 1
+    assert dhm.Human(integrator="rk4", ik_every=2).integrator == "rk4"
+    start = h.frame_pose("r_grip")
+    for inputs in schedule(0, 30, start):
+        h.step(DT, **inputs)
+    mid, last = h.state, h.outputs()
+    # Setting a property keeps the state and the last outputs, and the new setting takes effect:
+    # the run goes on as that of a human built with it from the same state.
+    h.integrator = "rk4"
+    h.ik_every = 2
+    assert (h.integrator, h.ik_every) == ("rk4", 2) and same_state(h.state, mid)
+    assert np.array_equal(bits(h.outputs().tau), bits(last.tau))
+    twin = dhm.Human(integrator="rk4", ik_every=2)
+    twin.set_state(mid)
+    default = dhm.Human()
+    default.set_state(mid)
+    for inputs in schedule(30, 10, start):
+        h.step(DT, **inputs)
+        twin.step(DT, **inputs)
+        default.step(DT, **inputs)
+    assert same_state(h.state, twin.state) and not same_state(h.state, default.state)
+    assert "integrator='rk4'" in repr(h) and "ik_every=2" in repr(h)
+
+
 def test_bad_input_raises_the_documented_errors_and_leaves_the_human_unchanged() -> None:
     h = dhm.Human()
     twin = dhm.Human()
@@ -291,7 +317,7 @@ def test_bad_input_raises_the_documented_errors_and_leaves_the_human_unchanged()
         (NonFiniteError, r"state.t", lambda: h.set_state(dhm.HumanState(nan, before.steps, x, q_ik))),
         (UnknownNameError, r"unknown frame 'nope'", lambda: h.frame_pose("nope")),
         (OutOfRangeError, r"frame -1", lambda: h.frame_velocity(-1)),
-        (DataError, r"integrator: expected 'rk4', .*'heun_held_body' or .*, got 'eu'", lambda: setattr(h, "integrator", "eu")),
+        (DataError, r"integrator: expected 'rk4', .* or 'heun_held_body', got 'eu'", lambda: setattr(h, "integrator", "eu")),
         (DataError, r"ik_every: must be >= 1, got 0", lambda: setattr(h, "ik_every", 0)),
         (DataError, r"ik_every: must be >= 1, got -2", lambda: dhm.Human(ik_every=-2)),
         (DataError, r"integrator: expected .* got 'RK4'", lambda: dhm.Human(integrator="RK4")),

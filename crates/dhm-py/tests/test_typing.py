@@ -1,5 +1,6 @@
 """The stubs (python/dhm/_dhm.pyi, installed beside the module) against a user's script under
-`mypy --strict` and against the built module under `mypy.stubtest`."""
+`mypy --strict` and against the built module under `mypy.stubtest`; every class of the module
+shows itself in its repr."""
 
 import re
 import subprocess
@@ -59,3 +60,43 @@ def test_the_stubs_match_the_built_module(tmp_path: Path) -> None:
     other = [e for e, name in zip(errors, top) if name != "__all__" and not e.endswith("is not present in stub")]
     assert not other, "\n".join(other)
     pytest.xfail(f"stub sections of the other binding modules not in yet: {', '.join(sorted(missing))}")
+
+
+def test_every_class_of_the_module_has_an_informative_repr() -> None:
+    classes = {n: c for n, c in vars(dhm._dhm).items() if isinstance(c, type) and not issubclass(c, BaseException)}
+    named = {"Model", "Data", "BaseMotion", "Human", "SeatMotion", "HumanState", "HumanOutputs", "LimbOutputs"}
+    named |= {"Aircraft", "AircraftState", "Controls", "Wind", "Trim", "StateDerivative", "AirData", "Mode"}
+    named |= {"Scenario", "Simulation", "Run"}
+    assert named <= set(classes), sorted(named - set(classes))
+    default = [n for n, c in classes.items() if "__repr__" not in vars(c)]
+    assert not default, f"classes with the default <object at ...> repr: {default}"
+    model = dhm.Model.human()
+    human = dhm.Human()
+    out = human.step(1e-3)
+    aircraft = dhm.Aircraft.airplane_a()
+    trim = aircraft.trim(1500.0, 67.0)
+    wind = dhm.Wind.none()
+    state = trim.state
+    objects = [
+        model,
+        model.create_data(),
+        dhm.BaseMotion(),
+        dhm.SeatMotion(),
+        human,
+        human.state,
+        out,
+        out.limbs[0],
+        aircraft,
+        state,
+        trim.controls,
+        wind,
+        trim,
+        aircraft.derivatives(state, trim.controls, wind),
+        aircraft.air_data(state, wind),
+        dhm.Aircraft.modes(aircraft.linearize(trim)[0])[0],
+        dhm.Scenario.builtin(),
+    ]
+    for obj in objects:
+        text = repr(obj)
+        name = type(obj).__name__
+        assert text.startswith(name) and " object at " not in text, text
