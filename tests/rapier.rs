@@ -7,7 +7,7 @@ use dhm::cockpit::Grip;
 use dhm::core::algo;
 use dhm::core::math::{DVec, Vec3};
 use dhm::core::spatial::{Motion, SpatialTransform};
-use dhm::core::{BaseMotion, Human, HumanError, SeatMotion, StepInputs};
+use dhm::core::{BaseMotion, Human, HumanError, Integrator, SeatMotion, StepInputs};
 use dhm::rapier::{RapierCoupling, RapierError};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::*;
@@ -100,7 +100,9 @@ fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
     w.colliders.insert_with_parent(ColliderBuilder::cuboid(half.x, half.y, half.z).mass(m_b), body, &mut w.bodies);
     let i_b = Matrix3::from_diagonal(&Vector3::new(half.y * half.y + half.z * half.z, half.x * half.x + half.z * half.z, half.x * half.x + half.y * half.y))
         * (m_b / 3.0);
-    let mut human = Human::builtin().unwrap();
+    // RK4: the default integrator's held rigid body leaves an O(dt/T) error in the reaction over
+    // a step (2.5 % of the peak here; crates/dhm-core/tests/host_interface.rs).
+    let mut human = Human::builder().integrator(Integrator::Rk4).build().unwrap();
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
     let rest = rest_targets(&mut human, Vec3::zeros());
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
@@ -258,6 +260,10 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     let nan = Isometry3::translation(f64::NAN, 0.0, 0.0);
     let e = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, nan, w.gravity.into()).err().unwrap();
     assert!(matches!(e, RapierError::NonFinite { .. }) && e.to_string().contains("seat pose"), "{e}");
+    // The entry: translation x, the first of the pose's seven numbers.
+    assert!(matches!(&e, RapierError::NonFinite(n) if n.index == 0), "{e}");
+    let e = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, Vector3::new(0.0, f64::NAN, -9.81)).err().unwrap();
+    assert!(matches!(&e, RapierError::NonFinite(n) if n.quantity == "gravity" && n.index == 1), "{e}");
     let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity.into()).unwrap();
     let e = c.grip(&human, &w.bodies, "r_gripp", handle, Isometry3::identity(), Grip::default()).err().unwrap();
     assert!(matches!(e, RapierError::Human(HumanError::Model(_))) && e.to_string().contains("r_gripp"), "{e}");
@@ -278,6 +284,11 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     assert!(w.bodies[platform].user_force() == force, "the seat body was pushed");
     // A step that the human rejects (a non-finite target) leaves the world alone too.
     let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity.into()).unwrap();
+    for dt in [0.0, -DT, f64::NAN] {
+        let e = c.step(&mut human, &mut w.bodies, dt, [None; 4], &[]).err().unwrap();
+        assert!(matches!(&e, RapierError::InvalidInput(i) if i.argument == "dt") && e.to_string().contains("'dt'"), "{e}");
+    }
+    assert!(*human.state() == state && w.bodies[platform].user_force() == force);
     let bad = SpatialTransform::from_translation(Vec3::new(f64::NAN, 0.0, 0.0));
     let e = c.step(&mut human, &mut w.bodies, DT, [Some(bad), None, None, None], &[]).err().unwrap();
     assert!(matches!(e, RapierError::Human(HumanError::NonFinite { .. })), "{e}");

@@ -73,11 +73,11 @@ use crate::record::RecordError;
 use crate::scenario::{Condition, Scenario, ScenarioError, StickCoupling};
 use aircraft::{AirData, Aircraft, AircraftError, AircraftState, Controls, HingeMoments, Wind};
 use dhm_core::algo;
-use dhm_core::anthropometry::{BodyData, HumanModel, Limb, Subject};
+use dhm_core::anthropometry::{BodyData, Limb, Subject};
 use dhm_core::ik::IkStatus;
 use dhm_core::math::{first_out_of_range, Bound};
 use dhm_core::spatial::{Force, SpatialTransform};
-use dhm_core::{BaseMotion, ControlParams, ExternalWrench, FrameId, Human, HumanError, IkSettings, ModelError, StepInputs};
+use dhm_core::{BaseMotion, ExternalWrench, FrameId, Human, HumanError, ModelError, StepInputs};
 use nalgebra::{Isometry3, Vector3};
 
 /// Errors of the coupled simulation.
@@ -279,19 +279,23 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
         None => BodyData::builtin_male()?,
     };
     let subject = Subject { stature_m: scenario.pilot.stature_m, mass_kg: scenario.pilot.mass_kg, sex: scenario.pilot.sex };
-    let hm = HumanModel::build(&data, &subject)?;
-    let mut table = data.control.clone();
+    let mut control = toml::Table::new();
     for (k, v) in &scenario.pilot.overrides {
-        table.insert(k.clone(), toml::Value::Float(*v));
+        control.insert(k.clone(), toml::Value::Float(*v));
     }
-    table.insert("reaction_time_s".into(), toml::Value::Float(condition.reaction_time_s));
-    table.insert("strength".into(), toml::Value::Float(condition.strength_factor));
-    let params = ControlParams::from_table(&table).map_err(|source| CoupledError::Overrides { key: "pilot.overrides", source })?;
-    let ik = if data.ik.is_empty() { IkSettings::default() } else { IkSettings::from_table(&data.ik).map_err(HumanError::IkSettings)? };
-    let mut human = Human::new(hm, params, ik)?;
-    human.set_ik_every(u64::from(scenario.ik_every_n_steps));
-    human.set_integrator(scenario.integrator);
-    Ok(human)
+    control.insert("reaction_time_s".into(), toml::Value::Float(condition.reaction_time_s));
+    control.insert("strength".into(), toml::Value::Float(condition.strength_factor));
+    let human = Human::builder()
+        .body_data(data)
+        .subject(subject)
+        .control_table(control)
+        .integrator(scenario.integrator)
+        .ik_every(u64::from(scenario.ik_every_n_steps))
+        .build();
+    human.map_err(|e| match e {
+        HumanError::Toml(_) | HumanError::Param { .. } => CoupledError::Overrides { key: "pilot.overrides", source: e },
+        e => e.into(),
+    })
 }
 
 impl CoupledSim {

@@ -69,7 +69,7 @@ fn human_kind(e: &HumanError) -> Kind {
         HumanError::Ik { source, .. } | HumanError::IkSettings(source) => ik_kind(source),
         HumanError::NonFinite(_) => Kind::NonFinite,
         HumanError::Dim(_) => Kind::Shape,
-        HumanError::Param { .. } | HumanError::Toml(_) | HumanError::InvalidInput(_) => Kind::Data,
+        HumanError::Param { .. } | HumanError::Toml(_) | HumanError::InvalidInput(_) | HumanError::Typed { .. } => Kind::Data,
     }
 }
 

@@ -3,7 +3,6 @@
 
 use super::stm::StmVariant;
 use super::IkError;
-use crate::error::InvalidInput;
 use crate::math::{first_out_of_range, Bound, Real};
 use serde::{Deserialize, Serialize};
 
@@ -156,10 +155,10 @@ impl IkSettings {
         ];
         let bad = first_out_of_range(&positive, Bound::Positive).or_else(|| first_out_of_range(&non_negative, Bound::NonNegative));
         if let Some((name, why)) = bad {
-            return Err(IkError::Settings(InvalidInput::new(name, why)));
+            return Err(IkError::Settings { key: name, why });
         }
         if self.max_iterations == 0 {
-            return Err(IkError::Settings(InvalidInput::new("max_iterations", "must be >= 1, got 0")));
+            return Err(IkError::Settings { key: "max_iterations", why: "must be >= 1, got 0".into() });
         }
         Ok(())
     }

@@ -3,7 +3,7 @@
 
 use super::qp::{LinearRow, Mat7, QpError, Vec7, MAX_ROWS};
 use crate::anthropometry::Limb;
-use crate::error::{DimError, InvalidInput, NonFiniteError};
+use crate::error::{DimError, NonFiniteError};
 use crate::math::{Real, UnitQuat, Vec3};
 use crate::spatial::SpatialTransform;
 use nalgebra::Quaternion;
@@ -109,9 +109,14 @@ pub enum IkError {
         /// What does not match.
         why: String,
     },
-    /// A setting out of its range (the argument is the setting's key).
-    #[error("IK settings: {0}")]
-    Settings(#[source] InvalidInput),
+    /// A setting out of its range.
+    #[error("IK settings: {key} {why}")]
+    Settings {
+        /// The setting's key.
+        key: &'static str,
+        /// What is wrong, with the value.
+        why: String,
+    },
     /// Settings that are not a valid `[ik]` table.
     #[error("IK settings: {0}")]
     Toml(#[from] toml::de::Error),
