@@ -43,13 +43,14 @@ pub enum CockpitError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The TOML did not parse or did not match the schema (the message names the key).
-    #[error("cockpit file {origin}: {message}")]
+    /// The TOML did not parse or did not match the schema (the parser's error has the line and
+    /// the key).
+    #[error("cockpit file {origin}: {source}")]
     Parse {
         /// Where the text came from.
         origin: String,
-        /// The parser's message, with the line and the key.
-        message: String,
+        /// The parser's error.
+        source: toml::de::Error,
     },
     /// A value is out of its valid range.
     #[error("cockpit {key}: {why}")]
@@ -182,7 +183,7 @@ impl CockpitLayout {
     }
 
     fn parse(text: &str, origin: &str) -> Result<CockpitLayout, CockpitError> {
-        let raw: RawLayout = toml::from_str(text).map_err(|e| CockpitError::Parse { origin: origin.into(), message: e.to_string() })?;
+        let raw: RawLayout = toml::from_str(text).map_err(|source| CockpitError::Parse { origin: origin.into(), source })?;
         check_finite3("seat.reference_point_in_body_m", &raw.seat.reference_point_in_body_m)?;
         check_finite3("eye.position_in_seat_m", &raw.eye.position_in_seat_m)?;
         let s = &raw.stick;

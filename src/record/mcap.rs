@@ -207,7 +207,7 @@ impl LogChannels {
             .message_encoding("protobuf")
             .schema(schema)
             .build_raw()
-            .map_err(|e| RecordError::Mcap { path: TOPIC_SIGNALS.into(), message: e.to_string() })?;
+            .map_err(|source| RecordError::Mcap { path: TOPIC_SIGNALS.into(), source })?;
         Ok(LogChannels {
             tf: ctx.channel_builder(TOPIC_TF).build(),
             scene: ctx.channel_builder(TOPIC_SCENE).build(),
@@ -285,7 +285,7 @@ impl Recorder {
 
     /// Writes the MCAP log to a writer (module doc for the channels); returns the writer.
     pub fn write_mcap_to<W: Write + Seek + Send + 'static>(&self, w: W, opts: &McapOptions, path_for_errors: &str) -> Result<W, RecordError> {
-        let err = |e: foxglove::FoxgloveError| RecordError::Mcap { path: path_for_errors.into(), message: e.to_string() };
+        let err = |source: foxglove::FoxgloveError| RecordError::Mcap { path: path_for_errors.into(), source };
         let ctx = Context::new();
         let options = McapWriteOptions::new().compression(Some(McapCompression::Zstd)).profile("");
         let writer = ctx.mcap_writer_with_options(options).create(w).map_err(err)?;

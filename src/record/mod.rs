@@ -105,12 +105,12 @@ pub enum RecordError {
         source: std::io::Error,
     },
     /// The MCAP writer failed.
-    #[error("MCAP {path}: {message}")]
+    #[error("MCAP {path}: {source}")]
     Mcap {
-        /// The path.
+        /// The path (or the channel).
         path: String,
-        /// The writer's message.
-        message: String,
+        /// The writer's error.
+        source: foxglove::FoxgloveError,
     },
     /// The live view's server could not start or was used out of order.
     #[error("live view: {0}")]

@@ -41,14 +41,21 @@ pub enum ScenarioError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The TOML did not parse or did not match the schema (the message names the key).
-    #[error("scenario {origin}: {message}")]
+    /// The TOML did not parse or did not match the schema (the parser's error quotes the line
+    /// and names the key).
+    #[error("scenario {origin}: {source}")]
     Parse {
         /// Where the text came from.
         origin: String,
-        /// The parser's message, quoting the line and naming the key.
-        message: String,
+        /// The parser's error.
+        source: toml::de::Error,
     },
+    /// The scenario could not be written as TOML.
+    #[error("scenario serialise: {0}")]
+    Serialise(#[from] toml::ser::Error),
+    /// The gust the scenario describes is rejected by the wind model.
+    #[error("scenario key `gust`: {0}")]
+    Gust(#[source] aircraft::AircraftError),
     /// A value is out of its valid range.
     #[error("scenario key `{key}`: {why}")]
     Invalid {
@@ -284,14 +291,14 @@ impl Scenario {
     }
 
     fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Parse { origin: origin.into(), message: e.to_string() })?;
+        let s: Scenario = toml::from_str(text).map_err(|source| ScenarioError::Parse { origin: origin.into(), source })?;
         s.validate()?;
         Ok(s)
     }
 
     /// The scenario as TOML (for the MCAP metadata and for reproducing a run).
     pub fn to_toml_string(&self) -> Result<String, ScenarioError> {
-        toml::to_string(self).map_err(|e| ScenarioError::Parse { origin: "serialise".into(), message: e.to_string() })
+        Ok(toml::to_string(self)?)
     }
 
     /// Checks every range, naming the key.
@@ -429,8 +436,7 @@ impl Scenario {
             GustFrameSpec::Earth => aircraft::GustFrame::Earth,
         };
         let d = nalgebra::Vector3::new(g.direction[0], g.direction[1], g.direction[2]);
-        let gust = aircraft::OneMinusCosineGust::new(g.amplitude_mps, g.onset_s, g.duration_s, d, frame)
-            .map_err(|e| ScenarioError::Invalid { key: "gust".into(), why: e.to_string() })?;
+        let gust = aircraft::OneMinusCosineGust::new(g.amplitude_mps, g.onset_s, g.duration_s, d, frame).map_err(ScenarioError::Gust)?;
         Ok(aircraft::Wind::Gust(gust))
     }
 }
