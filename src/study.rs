@@ -224,7 +224,7 @@ pub fn run_condition_observed(
 /// (removed again), so that an unwritable output directory is an error before the simulation
 /// starts, not after it.
 pub fn check_output_dir(dir: &std::path::Path) -> Result<(), CoupledError> {
-    let bad = |e: std::io::Error| CoupledError::Invalid { key: "output directory".into(), why: format!("{} is not writable: {e}", dir.display()) };
+    let bad = |source| CoupledError::OutputDir { path: dir.display().to_string(), source };
     std::fs::create_dir_all(dir).map_err(bad)?;
     let probe = dir.join(".dhm-write-probe");
     std::fs::write(&probe, b"").map_err(bad)?;

@@ -286,7 +286,7 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     let mut c = RapierCoupling::attach(&human, &mut w.bodies, &mut w.colliders, platform, seat, w.gravity.into()).unwrap();
     for dt in [0.0, -DT, f64::NAN] {
         let e = c.step(&mut human, &mut w.bodies, dt, [None; 4], &[]).err().unwrap();
-        assert!(matches!(&e, RapierError::InvalidInput(i) if i.argument == "dt") && e.to_string().contains("'dt'"), "{e}");
+        assert!(matches!(&e, RapierError::InvalidInput(i) if i.argument == "dt") && e.to_string().starts_with("dt: "), "{e}");
     }
     assert!(*human.state() == state && w.bodies[platform].user_force() == force);
     let bad = SpatialTransform::from_translation(Vec3::new(f64::NAN, 0.0, 0.0));

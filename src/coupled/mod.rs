@@ -119,6 +119,14 @@ pub enum CoupledError {
         /// What the human rejected.
         source: HumanError,
     },
+    /// The output directory cannot hold the outputs.
+    #[error("output directory {path} is not writable: {source}")]
+    OutputDir {
+        /// The directory.
+        path: String,
+        /// Creating it or a file in it failed so.
+        source: std::io::Error,
+    },
     /// A parameter is out of range.
     #[error("{key}: {why}")]
     Invalid {

@@ -65,6 +65,14 @@ pub enum ModelError {
     /// A malformed TOML data file.
     #[error("malformed body data file: {0}")]
     Toml(#[from] toml::de::Error),
+    /// A malformed TOML data file read from `path`.
+    #[error("body data file '{path}': {source}")]
+    TomlFile {
+        /// The path.
+        path: String,
+        /// The parser's error (line, column, key).
+        source: toml::de::Error,
+    },
     /// A malformed URDF file: the URDF error (its element and line) as the source.
     #[error("{0}")]
     Urdf(#[from] crate::urdf::UrdfError),
@@ -121,7 +129,7 @@ pub fn check_finite<'a>(quantity: impl Into<Cow<'static, str>>, x: impl IntoIter
 /// An argument outside what the function accepts (a time step that is not positive, a count
 /// of zero, a bound the other way round), naming the argument and why.
 #[derive(Debug, Clone, PartialEq, Error)]
-#[error("invalid argument '{argument}': {why}")]
+#[error("{argument}: {why}")]
 pub struct InvalidInput {
     /// The argument, e.g. `dt`.
     pub argument: Cow<'static, str>,

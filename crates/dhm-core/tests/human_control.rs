@@ -317,7 +317,7 @@ fn a_nan_seat_acceleration_names_the_quantity_and_index_and_a_bad_dt_names_dt() 
         match h.step(dt, &StepInputs::new(SeatMotion::at_rest(G))).unwrap_err() {
             HumanError::InvalidInput(e) => {
                 assert_eq!(e.argument, "dt", "{e}");
-                assert!(e.to_string().starts_with("invalid argument 'dt'") && e.to_string().ends_with(&format!("got {dt}")), "{e}");
+                assert!(e.to_string().starts_with("dt: the time step must be finite and > 0") && e.to_string().ends_with(&format!("got {dt}")), "{e}");
             }
             e => panic!("dt = {dt}: not an invalid-input error: {e:?}"),
         }

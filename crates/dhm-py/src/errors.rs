@@ -94,7 +94,7 @@ fn coupled_kind(e: &CoupledError) -> Kind {
         CoupledError::Aircraft(a) => aircraft_kind(a),
         CoupledError::Human(h) | CoupledError::Overrides { source: h, .. } => human_kind(h),
         CoupledError::Model(m) => model_kind(m),
-        CoupledError::Cockpit(_) | CoupledError::Invalid { .. } => Kind::Data,
+        CoupledError::Cockpit(_) | CoupledError::Invalid { .. } | CoupledError::OutputDir { .. } => Kind::Data,
         CoupledError::Record(_) => Kind::Simulation,
         // A failed step (the simulation left as it was before it): the kind of its cause.
         CoupledError::Step { source, .. } => coupled_kind(source),
