@@ -75,7 +75,7 @@ fn record_replay() -> Replay {
         v_last = v;
         let targets = c.rig.targets(c.t).expect("targets");
         c.step();
-        let w = c.rig.coupling.coupling.grip_wrenches()[0];
+        let w = c.rig.coupling.grip_wrenches()[0];
         inputs.push((seat, targets, ExternalWrench { frame: r_grip, wrench: Force::new(w.torque_on_hand, w.force_on_hand) }));
     }
     Replay { start, inputs }

@@ -1,7 +1,8 @@
 //! Cockpit layout, stick kinematics and dynamics, cable pulls, grip.
 
 use aircraft::{Airframe, HingeMoments};
-use dhm::cockpit::{CockpitLayout, FrameMotion, Grip, GripParams, Restraint, Stick, StickInputs, StickState, StickTrim};
+use dhm::cockpit::{CockpitLayout, Restraint, Stick, StickInputs, StickState, StickTrim};
+use dhm::coupling::{FrameMotion, Grip, GripParams};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 fn stick() -> (CockpitLayout, Stick) {
@@ -194,10 +195,10 @@ fn grip_wrench_is_equal_and_opposite_and_restoring() {
     };
     let w = g.wrench(&hand, &stick, "seat");
     assert_eq!(w.frame, "seat");
-    assert!((w.force_on_hand + w.force_on_stick).norm() < 1e-12);
+    assert!((w.force_on_hand + w.force_on_handle).norm() < 1e-12);
     let ph = hand.pose.translation.vector;
     let ps = stick.pose.translation.vector;
-    let moment_total = w.torque_on_hand + ph.cross(&w.force_on_hand) + w.torque_on_stick + ps.cross(&w.force_on_stick);
+    let moment_total = w.torque_on_hand + ph.cross(&w.force_on_hand) + w.torque_on_handle + ps.cross(&w.force_on_handle);
     assert!(moment_total.norm() < 1e-9, "equal and opposite about the origin: {moment_total:?}");
     // At rest: the force pulls the hand towards the stick, the torque turns it onto the stick.
     let w0 = g.wrench(&FrameMotion::at_rest(hand.pose), &FrameMotion::at_rest(stick.pose), "seat");

@@ -75,7 +75,7 @@ fn in_the_paper_coupling_the_stick_follows_the_hand_and_the_pivot_transmits_no_f
         let r = st.grasp - stick.params.pivot_in_seat;
         let axes = Stick::axes_in_seat(s.stick.aileron_rad);
         for (i, axis) in axes.iter().enumerate() {
-            let tau = axis.dot(&r.cross(&s.grip.force_on_stick));
+            let tau = axis.dot(&r.cross(&s.grip.force_on_handle));
             assert!((tau + st.hinge_torque[i]).abs() <= 1e-9 * (1.0 + st.hinge_torque[i].abs()), "t = {}, axis {i}: {tau} vs {}", st.t, st.hinge_torque[i]);
         }
     }

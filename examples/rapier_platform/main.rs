@@ -25,8 +25,9 @@
 //! which rises smoothly from 0 to 10° forward over the first 0.5 s and is then held, so the arm
 //! holds the lever against its spring. The bump comes 0.5 s later.
 //!
-//! One coupled step is [`RapierCoupling::step`](dhm::rapier::RapierCoupling::step) followed by one
-//! rapier step (`PhysicsWorld::step`, `IntegrationParameters::dt = dt`; dt = 1 ms, 5 s). Writes
+//! One coupled step is [`RapierCoupling::step`](dhm::rapier::RapierCoupling::step), which reads the
+//! world's step and gravity, followed by one rapier step (`PhysicsWorld::step`); the world's
+//! `IntegrationParameters::dt` is set once ([`world::DT`]), 5 s. Writes
 //! under `out/rapier_platform/`: `rapier_platform.csv` (every step) and `rapier_platform.mcap`
 //! (Foxglove: the world's bodies and the skeleton as a 3D scene under the root frame `world`,
 //! every CSV signal on `/signals`, the human's URDF attached).
@@ -36,10 +37,10 @@
 
 mod world;
 
-use dhm::cockpit::{Grip, GripWrench};
 use dhm::core::anthropometry::Limb;
 use dhm::core::spatial::Force;
 use dhm::core::{urdf, Human, HumanOutputs};
+use dhm::coupling::{Grip, GripWrench};
 use dhm::record::{skeleton_primitives, FrameDef, McapAttachment, McapOptions, Primitive, Recorder, Shape};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use std::collections::BTreeMap;
@@ -47,8 +48,8 @@ use std::error::Error;
 use std::path::Path;
 use std::process::ExitCode;
 use world::{
-    lever_target, Rig, BUMP_M, BUMP_S, BUMP_T0_S, DT, GRAVITY, LEVER_C, LEVER_K, LEVER_KG, LEVER_M, LEVER_PUSH_RAD, LEVER_RADIUS_M, PLATFORM_KG,
-    PLATFORM_SIZE_M, SUSPENSION_HZ, SUSPENSION_ZETA,
+    lever_target, Rig, BUMP_M, BUMP_S, BUMP_T0_S, LEVER_C, LEVER_K, LEVER_KG, LEVER_M, LEVER_PUSH_RAD, LEVER_RADIUS_M, PLATFORM_KG, PLATFORM_SIZE_M,
+    SUSPENSION_HZ, SUSPENSION_ZETA,
 };
 
 /// Simulated time (s).
@@ -182,27 +183,29 @@ fn run() -> Result<(), Box<dyn Error>> {
         names.extend(ARM_PARTS.iter().map(|(part, _)| format!("{dof}_{part}")));
     }
     let mut rec = Recorder::new(&names)?;
-    let n = (DURATION_S / DT).round() as usize;
+    let dt = rig.dt();
+    let n = (DURATION_S / dt).round() as usize;
     rec.reserve(n);
     let (frames, prims) = scene(&rig.human, &platform_from_seat, &pivot_in_platform);
     rec.set_scene(frames, prims)?;
-    let scene_every = ((SCENE_PERIOD_S / DT).round() as usize).max(1);
+    let scene_every = ((SCENE_PERIOD_S / dt).round() as usize).max(1);
     let mut row = Vec::with_capacity(names.len());
     let mut poses = Vec::new();
 
     println!(
         "dhm {} — seated human ({m_human:.1} kg) on a {PLATFORM_KG} kg platform: suspension k = {:.0} N/m, c = {:.0} N·s/m \
          ({SUSPENSION_HZ} Hz, ζ = {SUSPENSION_ZETA} with {sprung_kg:.1} kg sprung); lever k = {LEVER_K} N·m/rad; \
-         bump {:.0} mm over {BUMP_S} s at t = {BUMP_T0_S} s; {DURATION_S} s at dt = {DT} s",
+         bump {:.0} mm over {BUMP_S} s at t = {BUMP_T0_S} s; {DURATION_S} s at the world's dt = {dt} s ({} human step(s) each)",
         env!("CARGO_PKG_VERSION"),
         rig.world.suspension.0,
         rig.world.suspension.1,
-        BUMP_M * 1e3
+        BUMP_M * 1e3,
+        rig.coupling.substeps_for(dt)
     );
     let mut last_vz = rig.world.body(rig.world.platform, "platform")?.linvel().z;
     let t_wall = std::time::Instant::now();
     for i in 0..n {
-        let t = i as f64 * DT;
+        let t = i as f64 * dt;
         // The world at t, before the coupled step changes its forces.
         let (lever, lever_rate) = rig.world.lever_angle()?;
         let p = rig.world.body(rig.world.platform, "platform")?;
@@ -218,23 +221,23 @@ fn run() -> Result<(), Box<dyn Error>> {
             poses.extend(rig.human.kinematics().parent_from_body.iter().map(|x| x.to_isometry()));
             rec.push_scene(t, &poses)?;
         }
-        let handle_in_seat = rig.coupling.handle_motion(&rig.world.physics.bodies, 0)?.pose.translation.vector;
-        // The coupled step, and the world's step to t + DT.
+        let handle_in_seat = rig.coupling.handle_motion(&rig.world.physics, 0)?.pose.translation.vector;
+        // The coupled step, and the world's step to t + dt.
         rig.step(t)?;
         let out = rig.human.outputs();
-        let grip = *rig.coupling.coupling.grip_wrenches().first().ok_or("the coupling has no grip")?;
+        let grip = *rig.coupling.grip_wrenches().first().ok_or("the coupling has no grip")?;
         let s = Sample {
             ground_z,
             platform_z,
             platform_vz,
-            platform_az: (platform_vz - last_vz) / DT,
+            platform_az: (platform_vz - last_vz) / dt,
             deflection,
             lever,
             lever_rate,
             lever_target: lever_target(t),
             grip,
-            grip_moment: ((handle_in_seat - pivot_in_seat).cross(&grip.force_on_stick) + grip.torque_on_stick).y,
-            seat_reaction: out.seat_reaction,
+            grip_moment: ((handle_in_seat - pivot_in_seat).cross(&grip.force_on_handle) + grip.torque_on_handle).y,
+            seat_reaction: rig.coupling.seat_reaction(),
         };
         last_vz = platform_vz;
         row.clear();
@@ -258,7 +261,7 @@ fn run() -> Result<(), Box<dyn Error>> {
         "scenario".to_string(),
         BTreeMap::from([
             ("name".to_string(), "rapier_platform".to_string()),
-            kv("dt_s", DT),
+            kv("dt_s", dt),
             kv("platform_kg", PLATFORM_KG),
             kv("human_kg", m_human),
             kv("suspension_k_N_m", rig.world.suspension.0),
@@ -289,7 +292,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let (gx, gy, gz) = (c("grip_force_x_N")?, c("grip_force_y_N")?, c("grip_force_z_N")?);
     let (sx, sy, sz) = (c("seat_force_x_N")?, c("seat_force_y_N")?, c("seat_force_z_N")?);
     let all = (0.0, DURATION_S);
-    let pre = (BUMP_T0_S - 0.2, BUMP_T0_S - DT);
+    let pre = (BUMP_T0_S - 0.2, BUMP_T0_S - dt);
     let after = (BUMP_T0_S, DURATION_S);
     let end = (DURATION_S - 0.5, DURATION_S);
     let z_pre = mean(&rec, pre.0, pre.1, |r| r[z]);
@@ -327,7 +330,7 @@ fn run() -> Result<(), Box<dyn Error>> {
     let (k, _) = rig.world.suspension;
     let defl_end = mean(&rec, end.0, end.1, |r| r[dfl]);
     let defl_pre = mean(&rec, pre.0, pre.1, |r| r[dfl]);
-    let g = -GRAVITY[2];
+    let g = -Vector3::from(rig.world.physics.gravity).z;
     let sag_ph = (PLATFORM_KG + m_human) * g / k;
     let sag_all = sprung_kg * g / k;
     println!("\nchecks:");

@@ -8,9 +8,9 @@
 // (`World::{body, pose, lever_angle, deflection}`, the suspension's values, the seat pose).
 #![allow(dead_code)]
 
-use dhm::cockpit::Grip;
 use dhm::core::spatial::SpatialTransform;
 use dhm::core::{Human, SeatMotion, StepInputs};
+use dhm::coupling::Grip;
 use dhm::rapier::RapierCoupling;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::{
@@ -20,9 +20,10 @@ use rapier3d_f64::prelude::{
 use std::error::Error;
 use std::f64::consts::PI;
 
-/// Step (s).
+/// The world's step (s), set once in its integration parameters: the coupling and the loop read
+/// it from there, and the human takes its sub-steps of at most 1 ms within it.
 pub const DT: f64 = 1e-3;
-/// Gravity, world frame (m/s²).
+/// The world's gravity, world frame (m/s²), set once in the world as its step is.
 pub const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 /// The bump: amplitude (m), duration (s), onset (s).
 pub const BUMP_M: f64 = 0.05;
@@ -133,7 +134,8 @@ impl World {
         World { physics, ground, platform, lever, lever_joint, ground_z0, platform_z_unloaded, suspension }
     }
 
-    /// Moves the ground to its pose at `t_end` and steps the world to it (one rapier step).
+    /// Moves the ground to its pose at `t_end` and steps the world to it (one rapier step of its
+    /// `integration_parameters.dt`).
     pub fn step(&mut self, t_end: f64) {
         if let Some(g) = self.physics.bodies.get_mut(self.ground) {
             g.set_next_kinematic_translation(Vector::new(0.0, 0.0, self.ground_z0 + bump(t_end)));
@@ -205,11 +207,10 @@ impl Rig {
         let pivot_in_platform = grip_in_platform - Vector3::new(0.0, 0.0, LEVER_M);
         let sprung_kg = PLATFORM_KG + human.model().total_mass() + LEVER_KG;
         let mut world = World::new(sprung_kg, sprung_kg, pivot_in_platform);
-        let mut coupling =
-            RapierCoupling::attach(&human, &mut world.physics.bodies, &mut world.physics.colliders, world.platform, platform_from_seat, gravity)?;
+        let mut coupling = RapierCoupling::attach(&human, &mut world.physics, world.platform, platform_from_seat)?;
         // The handle frame on the lever (body origin at the pivot, axes as the platform's at rest).
         let lever_from_handle = Isometry3::from_parts(Translation3::new(0.0, 0.0, LEVER_M), seat_from_grip.rotation);
-        coupling.grip(&human, &world.physics.bodies, "r_grip", world.lever, lever_from_handle, Grip::default())?;
+        coupling.grip(&human, &world.physics, "r_grip", world.lever, lever_from_handle, Grip::default())?;
         let pivot_in_seat = platform_from_seat.inverse_transform_point(&pivot_in_platform.into()).coords;
         Ok(Rig { human, world, coupling, rest_tips, platform_from_seat, seat_from_grip, pivot_in_platform, pivot_in_seat, sprung_kg })
     }
@@ -225,12 +226,18 @@ impl Rig {
         Ok([Some(right), Some(rest(1)?), Some(rest(2)?), Some(rest(3)?)])
     }
 
-    /// One coupled step from `t`: [`RapierCoupling::step`] with the targets at `t`, then the
-    /// world's step to `t + DT`. The human's outputs are [`Human::outputs`].
+    /// The world's step (s).
+    pub fn dt(&self) -> f64 {
+        self.world.physics.integration_parameters.dt
+    }
+
+    /// One coupled step from `t`: [`RapierCoupling::step`] with the targets at `t` (over the
+    /// world's step, in its gravity), then the world's step. The human's outputs are
+    /// [`Human::outputs`], the mean seat reaction and grip wrenches the coupling's.
     pub fn step(&mut self, t: f64) -> Result<(), Box<dyn Error>> {
         let targets = self.targets(t)?;
-        self.coupling.step(&mut self.human, &mut self.world.physics.bodies, DT, targets, &[])?;
-        self.world.step(t + DT);
+        self.coupling.step(&mut self.human, &mut self.world.physics, targets, &[])?;
+        self.world.step(t + self.dt());
         Ok(())
     }
 }

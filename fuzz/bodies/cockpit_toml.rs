@@ -4,7 +4,8 @@
 // Oracle: no panic; an accepted layout's poses are finite, and its stick and grip build against
 // Airplane A's surface limits (or are rejected with a typed error), with finite grip frames.
 
-use dhm::cockpit::{CockpitLayout, Grip, Stick, StickTrim};
+use dhm::cockpit::{CockpitLayout, Stick, StickTrim};
+use dhm::coupling::Grip;
 
 /// Runs one input: as a file, and as a patch on the built-in layout (`crate::patch`).
 pub fn run(data: &[u8]) {

@@ -1,5 +1,6 @@
 //! The cockpit: layout (seat, pelvis attachment, stick, rest poses, eye point), the centre
-//! stick with its cable pulls (paper eqs. (14a–d)), and the hand–stick grip.
+//! stick with its cable pulls (paper eqs. (14a–d)); the hand holds the stick with the generic
+//! grip spring-damper ([`crate::coupling::Grip`], parameters from the layout's `[grip]`).
 //!
 //! # Frames
 //! * `body`: the aircraft body frame, FRD at the aircraft's cg (the `aircraft` crate's).
@@ -9,21 +10,20 @@
 //! * the seat back and harness hold the thorax fore and aft ([`restraint`]).
 //! * `stick_mount`: at the stick pivot, parallel to `seat`; `stick_shaft`: turns with the
 //!   stick, shaft along +z; `stick_grip`: the grip frame on the shaft at the grip point, the
-//!   pose the right hand's `r_grip` frame is coupled to (see [`stick`], [`grip`]).
+//!   pose the right hand's `r_grip` frame is coupled to (see [`stick`], [`crate::coupling::grip`]).
 //!
 //! The layout is data: [`CockpitLayout::builtin`] parses the embedded
 //! `data/cockpit_centre_stick.toml`, whose comments give the reasoning behind every number.
 
 pub mod forces;
-pub mod grip;
 pub mod restraint;
 pub mod stick;
 
 pub use forces::{pull_up, PullUp, StickForces};
-pub use grip::{FrameMotion, Grip, GripParams, GripWrench};
 pub use restraint::{Restraint, RestraintParams};
 pub use stick::{Stick, StickInputs, StickLimits, StickParams, StickRates, StickState, StickTrim, TrimDevice};
 
+use crate::coupling::{GripError, GripParams};
 use crate::frames;
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use serde::Deserialize;
@@ -59,6 +59,9 @@ pub enum CockpitError {
         /// What is wrong.
         why: String,
     },
+    /// The `[grip]` table's parameters are out of range.
+    #[error("cockpit {0}")]
+    Grip(#[from] GripError),
 }
 
 /// A pose given in the seat frame: `seat_from_x`.
@@ -77,7 +80,7 @@ pub struct CockpitLayout {
     pub eye_in_seat: Vector3<f64>,
     /// The stick's geometry and dynamic parameters.
     pub stick: StickParams,
-    /// The hand–stick coupling's parameters.
+    /// The parameters of the grip that holds the right hand to the stick.
     pub grip: GripParams,
     /// The seat back's and harness's parameters.
     pub restraint: RestraintParams,

@@ -45,8 +45,8 @@
 //!   limits are the airframe's surface limits through the gearing:
 //!   `φ*_lim = n_G (δ_lim − δ_trim)`.
 
-use super::grip::FrameMotion;
 use super::CockpitError;
+use crate::coupling::FrameMotion;
 use aircraft::{ControlLimits, Controls, HingeMoments};
 use dhm_core::math::{first_out_of_range, Bound};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
@@ -208,7 +208,7 @@ pub struct StickRates {
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct StickInputs {
     /// Force of the hand on the stick at the grip point, seat axes (N) (the grip's
-    /// `force_on_stick`).
+    /// `force_on_handle`).
     pub grip_force_in_seat: Vector3<f64>,
     /// Torque of the hand on the stick about the grip point, seat axes (N m).
     pub grip_torque_in_seat: Vector3<f64>,

@@ -2,8 +2,8 @@
 //! handle (the stick grip), the stick's own RK4 step.
 
 use super::CoupledError;
-use crate::cockpit::{CockpitLayout, FrameMotion, GripWrench, Stick, StickInputs, StickState};
-use crate::coupling::{GripLink, Host};
+use crate::cockpit::{CockpitLayout, Stick, StickInputs, StickState};
+use crate::coupling::{FrameMotion, GripLink, GripWrench, Host};
 use crate::frames;
 use crate::scenario::{FeedForwardWrench, StickCoupling};
 use aircraft::{AirData, Aircraft, AircraftState, Controls, HingeMoments, Trim, Wind};
@@ -84,8 +84,8 @@ impl AircraftHost {
     /// The stick's RK4 step with this step's grip wrench, hinge moments and pivot acceleration.
     pub(super) fn advance_stick(&mut self, dt: f64, t: f64, start: &StepStart) -> Result<(), CoupledError> {
         let u = StickInputs {
-            grip_force_in_seat: self.grip.force_on_stick,
-            grip_torque_in_seat: self.grip.torque_on_stick,
+            grip_force_in_seat: self.grip.force_on_handle,
+            grip_torque_in_seat: self.grip.torque_on_handle,
             hinge: start.hinge,
             specific_force_in_seat: start.specific_force_at_pivot,
             dynamic_pressure_pa: start.air.dynamic_pressure_pa,
@@ -134,7 +134,7 @@ impl Host for AircraftHost {
             FeedForwardWrench::Measured => None,
             FeedForwardWrench::StickLoad => {
                 let w = grip.rotated(&self.layout.seat_from_pelvis.rotation, "seat");
-                let tau = self.stick.grip_torques(&self.stick_state, &w.force_on_stick, &w.torque_on_stick);
+                let tau = self.stick.grip_torques(&self.stick_state, &w.force_on_handle, &w.torque_on_handle);
                 Some(self.layout.pelvis_from_seat().rotation * -self.stick.load_force(&self.stick_state, tau))
             }
         }

@@ -16,11 +16,11 @@
 //!    ([`Restraint`], from the state at the start of the step); the arm's feed-forward senses
 //!    the whole grip wrench or, with [`FeedForwardWrench::StickLoad`](crate::scenario::FeedForwardWrench::StickLoad), only its load part
 //!    ([`crate::cockpit::Stick::load_force`], through [`Host::sensed_load`](crate::coupling::Host::sensed_load));
-//! 5. grip: the spring-damper wrench ([`crate::cockpit::Grip`]) between the hand's grasp frame
+//! 5. grip: the spring-damper wrench ([`crate::coupling::Grip`]) between the hand's grasp frame
 //!    and the stick grip, from the states at the start of the step, acts on the hand (4) and,
 //!    equal and opposite, on the stick (6); it is held over the step (an explicit, Jacobi-type
 //!    coupling; with `|λ| dt ≈ 0.2` of the default grip at 1 ms it is stable, see
-//!    [`crate::cockpit::grip`]);
+//!    [`crate::coupling::grip`]);
 //! 6. stick: RK4 with the grip wrench, the hinge moments through `n_G` (eqs. 14c, d) and the
 //!    specific force at the pivot held; the surface angles follow the new stick angles
 //!    (eqs. 14a, b), clamped to the airframe's surface limits;
@@ -66,8 +66,8 @@ pub use host::AircraftHost;
 use host::StepStart;
 pub use record::{Channel, JointPart, CHANNELS};
 
-use crate::cockpit::{CockpitError, FrameMotion, Grip, GripWrench, Restraint, Stick, StickState, StickTrim};
-use crate::coupling::{frame_motion, Coupling, GripLink};
+use crate::cockpit::{CockpitError, Restraint, Stick, StickState, StickTrim};
+use crate::coupling::{frame_motion, Coupling, FrameMotion, Grip, GripLink, GripWrench};
 use crate::pilot::{RollController, StickReference};
 use crate::record::RecordError;
 use crate::scenario::{Condition, Scenario, ScenarioError, StickCoupling};
@@ -308,7 +308,7 @@ impl CoupledSim {
         let qbar0 = aircraft.air_data(trim.state.time_s, &trim.state, &Wind::None)?.dynamic_pressure_pa;
         let stick_trim = StickTrim { aileron_rad: trim.controls.aileron, elevator_rad: trim.controls.elevator, hinge: hinge0, dynamic_pressure_pa: qbar0 };
         let stick = Stick::new(layout.stick, &aircraft.airframe.limits, stick_trim)?;
-        let grip = Grip::new(layout.grip)?;
+        let grip = Grip::new(layout.grip).map_err(CockpitError::from)?;
         let mut roll_params = scenario.roll_controller;
         // The cognitive level never asks for more than the stick's travel.
         roll_params.output_limits_rad[0] = roll_params.output_limits_rad[0].max(stick.limits.aileron_rad[0]);
@@ -347,8 +347,8 @@ impl CoupledSim {
                 frame: "seat",
                 force_on_hand: Vector3::zeros(),
                 torque_on_hand: Vector3::zeros(),
-                force_on_stick: Vector3::zeros(),
-                torque_on_stick: Vector3::zeros(),
+                force_on_handle: Vector3::zeros(),
+                torque_on_handle: Vector3::zeros(),
             },
         };
         let mut sim = CoupledSim {
@@ -561,7 +561,7 @@ impl CoupledSim {
         let f = factor * c.stick.load_force_at(&c.stick_state, lever_m, tau);
         // From the grasp point to the hand's tip frame's origin, seat axes.
         let grasp_to_tip = hand.pose.rotation * self.coupling.links[0].grasp.inverse().translation.vector;
-        GripWrench { frame: "seat", force_on_hand: f, torque_on_hand: f.cross(&grasp_to_tip), force_on_stick: -f, torque_on_stick: Vector3::zeros() }
+        GripWrench { frame: "seat", force_on_hand: f, torque_on_hand: f.cross(&grasp_to_tip), force_on_handle: -f, torque_on_handle: Vector3::zeros() }
     }
 
     fn advance(&mut self, mode: Mode) -> Result<(), CoupledError> {

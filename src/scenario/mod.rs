@@ -131,7 +131,7 @@ pub enum FeedForwardWrench {
 #[serde(rename_all = "snake_case")]
 pub enum StickCoupling {
     /// The physical coupling: the hand is held to the grip of a pivoted stick with inertia by a
-    /// stiff 6-DOF spring-damper ([`crate::cockpit::Grip`]); the stick's shaft and pivot can carry
+    /// stiff 6-DOF spring-damper ([`crate::coupling::Grip`]); the stick's shaft and pivot can carry
     /// the arm's load (under the gust's −4.7 g, 56 N along the shaft at 0.70 s).
     #[default]
     Grip,

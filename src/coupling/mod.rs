@@ -8,8 +8,7 @@
 //!    spring-damper wrench ([`Grip`]) between the limb's grasp frame (rigid on the hand, from
 //!    the human's state at `t`) and the handle's grip frame (from [`Host::handle_motion`]); it
 //!    acts on the hand and, equal and opposite, on the handle, held over the step (an explicit,
-//!    Jacobi-type coupling: stable while `|λ| dt` of the grip is small, see
-//!    [`crate::cockpit::grip`]);
+//!    Jacobi-type coupling: stable while `|λ| dt` of the grip is small, see [`grip`]);
 //! 3. the human steps with the seat's motion, the grip wrenches and the caller's other
 //!    wrenches; a limb whose host tells the load it moves ([`Host::sensed_load`]) feeds that
 //!    forward instead of the measured grip wrench;
@@ -22,7 +21,10 @@
 //! velocities relative to the seat, wrenches in seat axes. A host converts to and from its own
 //! frames.
 
-use crate::cockpit::{FrameMotion, Grip, GripWrench};
+pub mod grip;
+
+pub use grip::{FrameMotion, Grip, GripError, GripParams, GripStepCheck, GripWrench, RK4_LAMBDA_DT_LIMIT};
+
 use dhm_core::spatial::{Force, SpatialTransform};
 use dhm_core::{ExternalWrench, FrameId, FrameKey, Human, HumanError, HumanOutputs, Limb, SeatMotion, StepInputs};
 use nalgebra::{Isometry3, Vector3};
@@ -42,8 +44,8 @@ pub trait Host {
         None
     }
     /// Receives this step's wrenches on the handles (`grips[k]` on link k's handle; seat axes,
-    /// about the handle frame's origin: [`GripWrench::force_on_stick`],
-    /// [`GripWrench::torque_on_stick`]) and the seat reaction (the wrench the body exerts on
+    /// about the handle frame's origin: [`GripWrench::force_on_handle`],
+    /// [`GripWrench::torque_on_handle`]) and the seat reaction (the wrench the body exerts on
     /// its seat over the step, seat axes, about the seat origin).
     fn apply(&mut self, links: &[GripLink], grips: &[GripWrench], seat_reaction: &Force) -> Result<(), Self::Error>;
 }
@@ -132,8 +134,8 @@ impl Coupling {
         if l.engagement != 1.0 {
             w.force_on_hand *= l.engagement;
             w.torque_on_hand *= l.engagement;
-            w.force_on_stick *= l.engagement;
-            w.torque_on_stick *= l.engagement;
+            w.force_on_handle *= l.engagement;
+            w.torque_on_handle *= l.engagement;
         }
         Ok((w, r_grasp))
     }
