@@ -34,7 +34,8 @@
 //! momentum error does not add up); that of the angular acceleration, while the limbs move
 //! relative to the seat, leaves an error in the momentum exchanged that grows with the step:
 //! in tests/rapier.rs (a 40 kg free-floating body, the arm swung) 0.1 % (linear) and 0.4 %
-//! (angular) of the arm's momentum at 1 ms, 1.7 % and 6.3 % at 1/60 s.
+//! (angular) of the arm's momentum at 1 ms, 1.7 % and 6.3 % at 1/60 s with the human's RK4
+//! (Heun's method with the body held: 2.5 % and 4.1 % at 1 ms, 2.4 % and 6.4 % at 1/60 s).
 //!
 //! # The seat reaction and the human's added mass
 //! A lagged acceleration fed back through the reaction alone is unstable when the human is

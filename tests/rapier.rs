@@ -7,7 +7,7 @@
 use dhm::core::algo;
 use dhm::core::math::{DVec, Vec3};
 use dhm::core::spatial::{Motion, SpatialTransform};
-use dhm::core::{BaseMotion, Human, HumanError, SeatMotion, StepInputs};
+use dhm::core::{BaseMotion, Human, HumanError, Integrator, SeatMotion, StepInputs};
 use dhm::coupling::Grip;
 use dhm::rapier::{RapierCoupling, RapierError, HUMAN_STEP_S};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -89,16 +89,17 @@ fn human_momentum(h: &Human, world_from_seat: &Isometry3<f64>, v_seat: &Vector3<
 }
 
 /// The worst momentum of body + human and the human's peak momentum over the run of
-/// [`momentum_of_body_and_human_is_conserved_in_zero_gravity`] in a world stepping at `dt`:
-/// (linear worst, linear peak, angular worst, angular peak), N s and N m s.
-fn momentum_drift(dt: f64) -> (f64, f64, f64, f64) {
-    let (worst_p, peak_p, worst_l, peak_l, _, _) = momentum_run(dt);
+/// [`momentum_of_body_and_human_is_conserved_in_zero_gravity`] in a world stepping at `dt`, the
+/// human with `integrator`: (linear worst, linear peak, angular worst, angular peak), N s and
+/// N m s.
+fn momentum_drift(dt: f64, integrator: Integrator) -> (f64, f64, f64, f64) {
+    let (worst_p, peak_p, worst_l, peak_l, _, _) = momentum_run(dt, integrator);
     (worst_p, peak_p, worst_l, peak_l)
 }
 
 /// [`momentum_drift`] and the momentum at the end, 0.7 s after the arm came to rest (linear,
 /// angular).
-fn momentum_run(dt: f64) -> (f64, f64, f64, f64, f64, f64) {
+fn momentum_run(dt: f64, integrator: Integrator) -> (f64, f64, f64, f64, f64, f64) {
     let mut w = world_at(Vector3::zeros(), dt);
     let (m_b, half) = (40.0, Vector3::new(0.5, 0.3, 0.1));
     let pose = Isometry3::from_parts(Translation3::new(0.3, -0.2, 1.0), UnitQuaternion::from_euler_angles(0.1, -0.05, 0.3));
@@ -107,6 +108,7 @@ fn momentum_run(dt: f64) -> (f64, f64, f64, f64, f64, f64) {
     let i_b = Matrix3::from_diagonal(&Vector3::new(half.y * half.y + half.z * half.z, half.x * half.x + half.z * half.z, half.x * half.x + half.y * half.y))
         * (m_b / 3.0);
     let mut human = Human::builtin().unwrap();
+    human.set_integrator(integrator);
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
     let rest = rest_targets(&mut human, Vec3::zeros());
     human.reset(&SeatMotion::at_rest(Vec3::zeros()));
@@ -151,7 +153,7 @@ fn momentum_run(dt: f64) -> (f64, f64, f64, f64, f64, f64) {
         peak_human_l = peak_human_l.max((l_h - c_tot.cross(&p_h)).norm());
     }
     println!(
-        "dt = {dt:.4} s: linear momentum worst {worst_p:.3e} N s of the human's peak {peak_human_p:.3} N s ({:.3} %); angular worst {worst_l:.3e} of \\
+        "{integrator:?}, dt = {dt:.4} s: linear momentum worst {worst_p:.3e} N s of the human's peak {peak_human_p:.3} N s ({:.3} %); angular worst {worst_l:.3e} of \\
          {peak_human_l:.3} N m s ({:.3} %)",
         100.0 * worst_p / peak_human_p,
         100.0 * worst_l / peak_human_l
@@ -167,25 +169,33 @@ fn momentum_run(dt: f64) -> (f64, f64, f64, f64, f64, f64) {
 /// about the common centre of mass stay zero. What is left: the one-step lag of the seat's
 /// acceleration (module doc of dhm::rapier; with the body's rotation locked the linear momentum
 /// holds to 0.006 %). Bounds: 0.1 % (linear) and 0.4 % (angular) of the largest momentum the arm
-/// carries, while a reaction applied with the wrong sign or at the wrong point breaks the balance
-/// by 100 %.
+/// carries with the human's RK4; 3 % and 5 % with the default integrator (whichever it is: the
+/// seat reaction of Heun's method with the body held is its stages' mean, which the body's
+/// explicit Euler step does not follow to better), while a reaction applied with the wrong sign
+/// or at the wrong point breaks the balance by 100 %.
 #[test]
 fn momentum_of_body_and_human_is_conserved_in_zero_gravity() {
-    let (worst_p, peak_p, worst_l, peak_l) = momentum_drift(DT);
-    assert!(worst_p < 1e-3 * peak_p, "linear momentum drifts to {worst_p:.3e} N s (human's peak {peak_p:.3})");
-    assert!(worst_l < 4e-3 * peak_l, "angular momentum about the common CoM drifts to {worst_l:.3e} N m s (human's peak {peak_l:.3})");
+    let (worst_p, peak_p, worst_l, peak_l) = momentum_drift(DT, Integrator::Rk4);
+    assert!(worst_p < 1e-3 * peak_p, "RK4: linear momentum drifts to {worst_p:.3e} N s (human's peak {peak_p:.3})");
+    assert!(worst_l < 4e-3 * peak_l, "RK4: angular momentum about the common CoM drifts to {worst_l:.3e} N m s (human's peak {peak_l:.3})");
+    let (worst_p, peak_p, worst_l, peak_l) = momentum_drift(DT, Integrator::default());
+    assert!(worst_p < 3e-2 * peak_p, "linear momentum drifts to {worst_p:.3e} N s (human's peak {peak_p:.3})");
+    assert!(worst_l < 5e-2 * peak_l, "angular momentum about the common CoM drifts to {worst_l:.3e} N m s (human's peak {peak_l:.3})");
 }
 
 /// The same at rapier's default 60 Hz step: the human takes 17 sub-steps per world step and the
 /// body gets their mean wrench (module doc of dhm::rapier, "Sub-steps"). The seat's angular
 /// acceleration lags one world step, and with the arm moving that lag leaves an error that grows
-/// with the step (about 0.1 % of the arm's momentum per millisecond); bounds 2.5 % (linear) and
-/// 8 % (angular), where a reaction with the wrong sign or at the wrong point is off by 100 %.
+/// with the step (with RK4 about 0.1 % of the arm's momentum per millisecond); bounds 3 %
+/// (linear) and 8 % (angular) with RK4 and with the default integrator, where a reaction with
+/// the wrong sign or at the wrong point is off by 100 %.
 #[test]
 fn momentum_is_conserved_with_the_human_sub_stepped_in_a_60_hz_world() {
-    let (worst_p, peak_p, worst_l, peak_l) = momentum_drift(1.0 / 60.0);
-    assert!(worst_p < 2.5e-2 * peak_p, "linear momentum drifts to {worst_p:.3e} N s (human's peak {peak_p:.3})");
-    assert!(worst_l < 8e-2 * peak_l, "angular momentum about the common CoM drifts to {worst_l:.3e} N m s (human's peak {peak_l:.3})");
+    for integrator in [Integrator::Rk4, Integrator::default()] {
+        let (worst_p, peak_p, worst_l, peak_l) = momentum_drift(1.0 / 60.0, integrator);
+        assert!(worst_p < 3e-2 * peak_p, "linear momentum drifts to {worst_p:.3e} N s (human's peak {peak_p:.3})");
+        assert!(worst_l < 8e-2 * peak_l, "angular momentum about the common CoM drifts to {worst_l:.3e} N m s (human's peak {peak_l:.3})");
+    }
 }
 
 /// A fixed rapier body (tilted, so that gravity has three components in seat axes) is a seat at
