@@ -75,6 +75,7 @@ impl AdaptiveBounds {
 /// Evaluates eqs. (6)–(11) for errors `e`, `ed` and the adaptive matrices `k_a`, `d_a`, with the
 /// projection bounds of the gains `g`, writing K̇_a [N·m/(rad·s)] and Ḋ_a [N·m·s/(rad·s)] into
 /// `k_a_rate` and `d_a_rate`. The products `K_a ε` are summed over the columns left to right.
+#[inline]
 pub fn adaptive_terms(
     g: &LimbGains,
     bounds: &AdaptiveBounds,
