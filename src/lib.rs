@@ -32,7 +32,11 @@ pub mod scenario;
 #[cfg(feature = "study")]
 pub mod study;
 
-// The README's Rust snippets are compiled and run by `cargo test` (doctests).
+// The Rust snippets of the README and of the docs' pages are compiled and run by `cargo test`
+// (doctests).
 #[cfg(doctest)]
 #[doc = include_str!("../README.md")]
 struct ReadmeDoctests;
+#[cfg(all(doctest, feature = "rapier"))]
+#[doc = include_str!("../docs/embedding.md")]
+struct EmbeddingDoctests;
