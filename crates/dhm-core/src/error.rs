@@ -144,12 +144,12 @@ impl InvalidInput {
     }
 }
 
-/// Checks a time step: finite and > 0.
-pub fn check_dt(dt: f64) -> Result<(), InvalidInput> {
+/// Checks a time step, the value of `argument`: finite and > 0.
+pub fn check_dt(argument: impl Into<Cow<'static, str>>, dt: f64) -> Result<(), InvalidInput> {
     if dt.is_finite() && dt > 0.0 {
         Ok(())
     } else {
-        Err(InvalidInput::new("dt", format!("the time step must be finite and > 0 s, got {dt}")))
+        Err(InvalidInput::new(argument, format!("the time step must be finite and > 0 s, got {dt}")))
     }
 }
 

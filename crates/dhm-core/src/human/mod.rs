@@ -325,7 +325,7 @@ impl Human {
 
     /// Checks a step's inputs: every number finite, targets proper rotations, frames in the model.
     fn check_inputs(&self, dt: Real, inputs: &StepInputs<'_>) -> Result<(), HumanError> {
-        check_dt(dt)?;
+        check_dt("dt", dt)?;
         if let Some((what, index)) = inputs.seat.first_non_finite() {
             return Err(NonFiniteError::new(what, index).into());
         }
