@@ -70,7 +70,7 @@
 pub use rapier3d_f64;
 
 use crate::coupling::{Coupling, FrameMotion, Grip, GripLink, GripWrench, Host};
-use dhm_core::error::{check_dt, check_finite, InvalidInput, NonFiniteError};
+use dhm_core::error::{check_dt, check_finite, first_non_finite, InvalidInput, NonFiniteError};
 use dhm_core::spatial::{Force, Inertia, Motion, SpatialTransform};
 use dhm_core::{ExternalWrench, FrameKey, Human, HumanError, HumanOutputs, SeatMotion};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -124,7 +124,10 @@ pub struct RapierHandle {
 }
 
 fn finite_iso(what: &str, x: &Isometry3<f64>) -> Result<(), RapierError> {
-    Ok(check_finite(what.to_string(), x.translation.vector.iter().chain(x.rotation.coords.iter()))?)
+    match first_non_finite(x.translation.vector.iter().chain(x.rotation.coords.iter())) {
+        Some(i) => Err(NonFiniteError::new(what.to_string(), i).into()),
+        None => Ok(()),
+    }
 }
 
 /// The body of `h`, or an error naming it (`what`, built only when it is missing).

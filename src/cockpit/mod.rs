@@ -49,8 +49,8 @@ pub enum CockpitError {
     Parse {
         /// Where the text came from.
         origin: String,
-        /// The parser's error.
-        source: toml::de::Error,
+        /// The parser's error (boxed to keep the error small).
+        source: Box<toml::de::Error>,
     },
     /// A value is out of its valid range.
     #[error("cockpit {key}: {why}")]
@@ -186,7 +186,7 @@ impl CockpitLayout {
     }
 
     fn parse(text: &str, origin: &str) -> Result<CockpitLayout, CockpitError> {
-        let raw: RawLayout = toml::from_str(text).map_err(|source| CockpitError::Parse { origin: origin.into(), source })?;
+        let raw: RawLayout = toml::from_str(text).map_err(|source| CockpitError::Parse { origin: origin.into(), source: Box::new(source) })?;
         check_finite3("seat.reference_point_in_body_m", &raw.seat.reference_point_in_body_m)?;
         check_finite3("eye.position_in_seat_m", &raw.eye.position_in_seat_m)?;
         let s = &raw.stick;

@@ -47,8 +47,8 @@ pub enum ScenarioError {
     Parse {
         /// Where the text came from.
         origin: String,
-        /// The parser's error.
-        source: toml::de::Error,
+        /// The parser's error (boxed to keep the error small).
+        source: Box<toml::de::Error>,
     },
     /// The scenario could not be written as TOML.
     #[error("scenario serialise: {0}")]
@@ -291,7 +291,7 @@ impl Scenario {
     }
 
     fn parse(text: &str, origin: &str) -> Result<Scenario, ScenarioError> {
-        let s: Scenario = toml::from_str(text).map_err(|source| ScenarioError::Parse { origin: origin.into(), source })?;
+        let s: Scenario = toml::from_str(text).map_err(|source| ScenarioError::Parse { origin: origin.into(), source: Box::new(source) })?;
         s.validate()?;
         Ok(s)
     }

@@ -70,8 +70,8 @@ pub enum ModelError {
     TomlFile {
         /// The path.
         path: String,
-        /// The parser's error (line, column, key).
-        source: toml::de::Error,
+        /// The parser's error (line, column, key); boxed to keep the error small.
+        source: Box<toml::de::Error>,
     },
     /// A malformed URDF file: the URDF error (its element and line) as the source.
     #[error("{0}")]
@@ -120,10 +120,16 @@ impl NonFiniteError {
 
 /// Returns an error naming the first non-finite entry of `x`.
 pub fn check_finite<'a>(quantity: impl Into<Cow<'static, str>>, x: impl IntoIterator<Item = &'a f64>) -> Result<(), NonFiniteError> {
-    match x.into_iter().position(|v| !v.is_finite()) {
+    match first_non_finite(x) {
         Some(index) => Err(NonFiniteError::new(quantity, index)),
         None => Ok(()),
     }
+}
+
+/// The index of the first non-finite entry of `x` (for a quantity whose name is built only
+/// when there is one).
+pub fn first_non_finite<'a>(x: impl IntoIterator<Item = &'a f64>) -> Option<usize> {
+    x.into_iter().position(|v| !v.is_finite())
 }
 
 /// An argument outside what the function accepts (a time step that is not positive, a count

@@ -284,7 +284,7 @@ impl BodyData {
         let path = path.as_ref();
         let s = crate::files::read_text(path).map_err(|source| ModelError::Io { path: path.display().to_string(), source })?;
         Self::from_toml_str(&s).map_err(|e| match e {
-            ModelError::Toml(source) => ModelError::TomlFile { path: path.display().to_string(), source },
+            ModelError::Toml(source) => ModelError::TomlFile { path: path.display().to_string(), source: Box::new(source) },
             other => other,
         })
     }

@@ -68,7 +68,7 @@ pub use outputs::{HumanOutputs, LimbOutputs};
 use crate::algo;
 use crate::anthropometry::{HumanModel, Limb};
 use crate::control::{ControlParams, LimbGains};
-use crate::error::{check_dt, check_finite, DimError, InvalidInput, ModelError, NonFiniteError};
+use crate::error::{check_dt, first_non_finite, DimError, InvalidInput, ModelError, NonFiniteError};
 use crate::ik::IkError;
 use crate::math::{DVec, Real, Vec3};
 use crate::model::{BaseMotion, Data, Model};
@@ -332,7 +332,9 @@ impl Human {
         for (t, limb) in inputs.targets.iter().zip(Limb::ALL) {
             if let Some(t) = t {
                 // Entries 0..9: the rotation, column-major; 9..12: the translation.
-                check_finite(format!("target of {limb:?} (rotation column-major, then translation)"), t.rotation.iter().chain(t.translation.iter()))?;
+                if let Some(i) = first_non_finite(t.rotation.iter().chain(t.translation.iter())) {
+                    return Err(NonFiniteError::new(format!("target of {limb:?} (rotation column-major, then translation)"), i).into());
+                }
                 let r = &t.rotation;
                 let err = (r.transpose() * r - crate::math::Mat3::identity()).amax();
                 if err > 1e-6 || r.determinant() < 0.0 {
@@ -344,11 +346,15 @@ impl Human {
         for (k, w) in inputs.wrenches.iter().enumerate() {
             w.frame.frame_id(&self.hm.model)?;
             // The wrench's number in the quantity, its entry ([moment; force]) as the index.
-            check_finite(format!("external wrench {k}"), w.wrench.to_vec6().iter())?;
+            if let Some(i) = first_non_finite(w.wrench.to_vec6().iter()) {
+                return Err(NonFiniteError::new(format!("external wrench {k}"), i).into());
+            }
         }
         for (w, limb) in inputs.sensed.iter().zip(Limb::ALL) {
             if let Some(w) = w {
-                check_finite(format!("sensed tip wrench of {limb:?}"), w.to_vec6().iter())?;
+                if let Some(i) = first_non_finite(w.to_vec6().iter()) {
+                    return Err(NonFiniteError::new(format!("sensed tip wrench of {limb:?}"), i).into());
+                }
             }
         }
         Ok(())
