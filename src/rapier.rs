@@ -70,6 +70,7 @@
 pub use rapier3d_f64;
 
 use crate::coupling::{Coupling, FrameMotion, Grip, GripLink, GripWrench, Host};
+use dhm_core::error::{check_dt, check_finite, first_non_finite, InvalidInput, NonFiniteError};
 use dhm_core::spatial::{Force, Inertia, Motion, SpatialTransform};
 use dhm_core::{ExternalWrench, FrameKey, Human, HumanError, HumanOutputs, SeatMotion};
 use nalgebra::{Isometry3, Matrix3, Translation3, UnitQuaternion, Vector3};
@@ -92,24 +93,14 @@ pub enum RapierError {
         /// Its handle.
         handle: RigidBodyHandle,
     },
-    /// A pose or point is not finite.
-    #[error("{what} is not finite: {value}")]
-    NonFinite {
-        /// What.
-        what: String,
-        /// The offending value.
-        value: String,
-    },
-    /// A setting of the world or of the coupling that cannot be used.
-    #[error("{what} = {value}: {why}")]
-    Invalid {
-        /// The setting (`integration_parameters.dt`, `human step`, …).
-        what: &'static str,
-        /// Its value.
-        value: String,
-        /// What it must be.
-        why: &'static str,
-    },
+    /// A pose, point or the world's gravity is not finite (a pose's entries: translation, then
+    /// the rotation quaternion [x, y, z, w]).
+    #[error(transparent)]
+    NonFinite(#[from] NonFiniteError),
+    /// A setting of the world or of the coupling that cannot be used (the world's
+    /// `integration_parameters.dt`, the human's step).
+    #[error(transparent)]
+    InvalidInput(#[from] InvalidInput),
     /// A handle index out of range.
     #[error("handle {index}: the coupling has {len} handle(s)")]
     Handle {
@@ -133,10 +124,9 @@ pub struct RapierHandle {
 }
 
 fn finite_iso(what: &str, x: &Isometry3<f64>) -> Result<(), RapierError> {
-    if x.translation.vector.iter().chain(x.rotation.coords.iter()).all(|v| v.is_finite()) {
-        Ok(())
-    } else {
-        Err(RapierError::NonFinite { what: what.into(), value: format!("{x:?}") })
+    match first_non_finite(x.translation.vector.iter().chain(x.rotation.coords.iter())) {
+        Some(i) => Err(NonFiniteError::new(what.to_string(), i).into()),
+        None => Ok(()),
     }
 }
 
@@ -405,13 +395,9 @@ impl Host for RapierHost<'_> {
 /// The world's step and gravity, checked.
 fn world_step(world: &PhysicsWorld) -> Result<(f64, Vector3<f64>), RapierError> {
     let dt = world.integration_parameters.dt;
-    if !(dt.is_finite() && dt > 0.0) {
-        return Err(RapierError::Invalid { what: "the world's integration_parameters.dt", value: format!("{dt}"), why: "must be finite and > 0" });
-    }
+    check_dt("the world's integration_parameters.dt", dt)?;
     let gravity: Vector3<f64> = world.gravity.into();
-    if !gravity.iter().all(|g| g.is_finite()) {
-        return Err(RapierError::NonFinite { what: "the world's gravity".into(), value: format!("{gravity:?}") });
-    }
+    check_finite("the world's gravity", gravity.iter())?;
     Ok((dt, gravity))
 }
 
@@ -464,9 +450,7 @@ impl RapierCoupling {
     /// Sets the human's longest step (s; default [`HUMAN_STEP_S`]): a world step longer than it
     /// is split into equal sub-steps no longer than it (module doc).
     pub fn set_human_step(&mut self, dt: f64) -> Result<(), RapierError> {
-        if !(dt.is_finite() && dt > 0.0) {
-            return Err(RapierError::Invalid { what: "the human's step", value: format!("{dt}"), why: "must be finite and > 0" });
-        }
+        check_dt("the human's step", dt)?;
         self.human_step = dt;
         Ok(())
     }

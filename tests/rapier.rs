@@ -311,6 +311,8 @@ fn bad_handles_poses_and_frames_are_rejected_before_stepping() {
     let nan = Isometry3::translation(f64::NAN, 0.0, 0.0);
     let e = RapierCoupling::attach(&human, &mut w, platform, nan).err().unwrap();
     assert!(matches!(e, RapierError::NonFinite { .. }) && e.to_string().contains("seat pose"), "{e}");
+    // The entry: translation x, the first of the pose's seven numbers.
+    assert!(matches!(&e, RapierError::NonFinite(n) if n.index == 0), "{e}");
     let mut c = RapierCoupling::attach(&human, &mut w, platform, seat).unwrap();
     let e = c.grip(&human, &w, "r_gripp", handle, Isometry3::identity(), Grip::default()).err().unwrap();
     assert!(matches!(e, RapierError::Human(HumanError::Model(_))) && e.to_string().contains("r_gripp"), "{e}");
@@ -508,13 +510,16 @@ fn a_human_on_a_box_in_rapier_s_default_60_hz_world_stays_put_for_10_s() {
 fn a_world_step_that_is_not_a_step_is_refused() {
     let mut o = box_on_ground(world(Vector3::new(0.0, 0.0, -9.81)), 0.0);
     let state = o.human.state().clone();
-    o.w.integration_parameters.dt = 0.0;
-    let e = o.c.step(&mut o.human, &mut o.w, o.rest, &[]).err().unwrap();
-    assert!(matches!(e, RapierError::Invalid { .. }) && e.to_string().contains("integration_parameters.dt") && e.to_string().contains("= 0"), "{e}");
+    for dt in [0.0, -DT, f64::NAN] {
+        o.w.integration_parameters.dt = dt;
+        let e = o.c.step(&mut o.human, &mut o.w, o.rest, &[]).err().unwrap();
+        assert!(matches!(&e, RapierError::InvalidInput(i) if i.argument == "the world's integration_parameters.dt"), "{e}");
+        assert!(e.to_string().ends_with(&format!("got {dt}")), "{e}");
+    }
     o.w.integration_parameters.dt = DT;
     o.w.gravity = Vector::new(0.0, f64::NAN, 0.0);
     let e = o.c.step(&mut o.human, &mut o.w, o.rest, &[]).err().unwrap();
-    assert!(matches!(e, RapierError::NonFinite { .. }) && e.to_string().contains("gravity"), "{e}");
+    assert!(matches!(&e, RapierError::NonFinite(n) if n.quantity == "the world's gravity" && n.index == 1), "{e}");
     assert!(*o.human.state() == state, "the human was stepped");
     let e = o.c.set_human_step(-1e-3).err().unwrap();
     assert!(e.to_string().contains("human's step") && e.to_string().contains("-0.001"), "{e}");

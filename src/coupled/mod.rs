@@ -110,6 +110,23 @@ pub enum CoupledError {
         /// What went wrong.
         source: Box<CoupledError>,
     },
+    /// A table of human parameters (the pilot's overrides) is malformed: the key and the
+    /// human's error.
+    #[error("{key}: {source}")]
+    Overrides {
+        /// The key.
+        key: &'static str,
+        /// What the human rejected.
+        source: HumanError,
+    },
+    /// The output directory cannot hold the outputs.
+    #[error("output directory {path} is not writable: {source}")]
+    OutputDir {
+        /// The directory.
+        path: String,
+        /// Creating it or a file in it failed so.
+        source: std::io::Error,
+    },
     /// A parameter is out of range.
     #[error("{key}: {why}")]
     Invalid {
@@ -255,7 +272,7 @@ fn interpolate(from: &SpatialTransform, to: &SpatialTransform, a: f64) -> Spatia
 }
 
 fn dim_err(e: dhm_core::DimError) -> CoupledError {
-    CoupledError::Human(HumanError::Dim { what: e.what, expected: e.expected, got: e.got })
+    CoupledError::Human(e.into())
 }
 
 fn iso_to_st(iso: &Isometry3<f64>) -> SpatialTransform {
@@ -284,7 +301,7 @@ pub fn build_human(scenario: &Scenario, condition: &Condition) -> Result<Human, 
         .ik_every(u64::from(scenario.ik_every_n_steps))
         .build();
     human.map_err(|e| match e {
-        HumanError::Toml(_) | HumanError::Param { .. } => CoupledError::Invalid { key: "pilot.overrides".into(), why: e.to_string() },
+        HumanError::Toml(_) | HumanError::Param { .. } => CoupledError::Overrides { key: "pilot.overrides", source: e },
         e => e.into(),
     })
 }

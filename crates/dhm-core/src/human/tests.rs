@@ -45,8 +45,8 @@ fn a_state_bad_in_its_last_checked_part_leaves_the_human_unchanged() {
     let arm = h.limbs[0].chain.dofs;
     assert!(arm.iter().any(|&d| bad.q_ik[d] != h.state().q_ik[d]), "the earlier state's right arm differs");
     let e = h.set_state(bad).unwrap_err();
-    assert!(matches!(e, HumanError::NonFinite { index, .. } if index == last), "{e}");
-    assert!(e.to_string().contains("state.q_ik (l_"), "{e}");
+    assert!(matches!(&e, HumanError::NonFinite(n) if n.index == last && n.quantity == "state.q_ik"), "{e}");
+    assert!(e.to_string().contains("state.q_ik at index") && e.to_string().contains("(l_"), "{e}");
     assert!(snapshot(&h) == before, "a rejected state changed the human");
     // A non-finite time, the check before the first entry of x.
     let mut bad = earlier.clone();
