@@ -48,8 +48,11 @@ echo "check_mcap: $passed passed, $failed failed"
 # rerun-sdk: the frames, the bodies, every signal, the time range.
 "$venv/bin/python" tests/check_rerun.py "${logs[0]}" --duration 5
 
-# The Python module: one release build, installed into the venv, then its tests.
+# The Python module: one build, installed into the venv, then its tests.
 rm -rf target/wheels
-"$venv/bin/maturin" build --quiet -m crates/dhm-py/Cargo.toml -o target/wheels -i "$venv/bin/python"
+# The tests check what the module does, not how fast: the release profile (its dependencies
+# shared with the cost guard's release build) instead of the published wheel's fat-LTO `wheel`
+# profile (pyproject.toml), which takes minutes longer to link and gives the same numbers.
+"$venv/bin/maturin" build --quiet --profile release -m crates/dhm-py/Cargo.toml -o target/wheels -i "$venv/bin/python"
 "$venv/bin/pip" install --quiet --disable-pip-version-check --force-reinstall --no-deps target/wheels/dhm-*.whl
 (cd crates/dhm-py && "../../$venv/bin/python" -m pytest -q tests)

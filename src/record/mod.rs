@@ -104,7 +104,8 @@ pub enum RecordError {
         /// The I/O error.
         source: std::io::Error,
     },
-    /// The MCAP writer failed.
+    /// The MCAP writer failed (feature `mcap`).
+    #[cfg(feature = "mcap")]
     #[error("MCAP {path}: {source}")]
     Mcap {
         /// The path (or the channel).
