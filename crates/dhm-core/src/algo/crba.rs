@@ -8,7 +8,7 @@
 //! computed once and written to both triangles.
 //!
 //! The composite inertias are kept about the body origin in the ten numbers that add
-//! ([`OriginInertia`](crate::spatial::OriginInertia), as in [`super::composite`]). A joint whose
+//! (`OriginInertia`, as in [`super::composite`]). A joint whose
 //! placement has no rotation and whose axis is a coordinate axis (every joint of the built-in
 //! human) rotates in one coordinate plane: its transforms touch that plane only, and give the
 //! same numbers as the general 3×3 products (whose other terms are exact zeros).
