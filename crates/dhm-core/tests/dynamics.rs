@@ -312,12 +312,19 @@ fn jacobian_times_velocity_is_the_frame_twist() {
         let (q, v) = (rand_vec(&mut rng, n, 1.0), rand_vec(&mut rng, n, 1.0));
         let base = BaseMotion::fixed(G);
         algo::forward_kinematics_vel(&model, &mut data, &base, &q, &v).unwrap();
+        algo::update_frame_placements(&model, &mut data);
         for fi in 0..model.frames().len() {
             let fid = dhm_core::FrameId(fi);
             let twist = algo::frame_velocity(&model, &data, fid).to_vec6();
             let jv = algo::frame_jacobian(&model, &mut data, fid, ReferenceFrame::Local) * &v;
             let err = (jv - twist).amax();
             assert!(err < 1e-12, "{} frame {fi}: J q̇ {jv} vs twist {twist}", model.name);
+            for r in [ReferenceFrame::Local, ReferenceFrame::LocalWorldAligned, ReferenceFrame::World] {
+                let twist = algo::frame_velocity_in(&model, &data, fid, r).to_vec6();
+                let jv = algo::frame_jacobian(&model, &mut data, fid, r) * &v;
+                let err = (jv - twist).amax();
+                assert!(err < 1e-12, "{} frame {fi} {r:?}: J q̇ {jv} vs twist {twist}", model.name);
+            }
         }
     }
 }

@@ -393,17 +393,8 @@ fn frame_velocity<'py>(
     let (q, v) = (finite_vector("q", &array1_like("q", q)?, m.nv())?, finite_vector("v", &array1_like("v", v)?, m.nv())?);
     algo::forward_kinematics_vel(m, &mut data.inner, &base_or_rest(base), &q, &v).py()?;
     algo::update_frame_placements(m, &mut data.inner);
-    let local = algo::frame_velocity(m, &data.inner, f);
-    let x = &data.inner.world_from_frame[f.0];
-    let (w, lin) = match r {
-        ReferenceFrame::Local => (local.angular, local.linear),
-        ReferenceFrame::LocalWorldAligned => (x.rotation * local.angular, x.rotation * local.linear),
-        // The velocity of the body point at the world origin: v + ω × (0 − p).
-        ReferenceFrame::World => {
-            let w = x.rotation * local.angular;
-            (w, x.rotation * local.linear + x.translation.cross(&w))
-        }
-    };
+    let t = algo::frame_velocity_in(m, &data.inner, f, r);
+    let (w, lin) = (t.angular, t.linear);
     Ok(array1(py, &[w.x, w.y, w.z, lin.x, lin.y, lin.z]))
 }
 

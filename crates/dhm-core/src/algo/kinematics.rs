@@ -11,7 +11,7 @@
 //! and the joint's terms then take the products of that plane only, the general products
 //! without their exact zeros (the same roundings; only the sign of an exact zero may differ).
 
-use super::{check_q, check_v, parent_entry};
+use super::{check_q, check_v, parent_entry, ReferenceFrame};
 use crate::error::DimError;
 use crate::math::DVec;
 use crate::model::{joint_transform, BaseMotion, Body, Data, FrameId, JointRotation, Model};
@@ -118,6 +118,23 @@ pub fn update_frame_placements(model: &Model, data: &mut Data) {
 pub fn frame_velocity(model: &Model, data: &Data, frame: FrameId) -> Motion {
     let f = model.frame(frame);
     f.body_from_frame.inv_act_motion(&data.v[f.body.0])
+}
+
+/// The twist `[ω; v]` of a frame in the `reference` of [`super::frame_jacobian`] (after
+/// [`forward_kinematics_vel`] and [`update_frame_placements`]): `Local` is [`frame_velocity`];
+/// `LocalWorldAligned` the same about the frame origin in world axes; `World` the velocity of
+/// the body point at the world origin, `v + ω × (0 − p)`, world axes.
+pub fn frame_velocity_in(model: &Model, data: &Data, frame: FrameId, reference: ReferenceFrame) -> Motion {
+    let local = frame_velocity(model, data, frame);
+    let x = &data.world_from_frame[frame.0];
+    match reference {
+        ReferenceFrame::Local => local,
+        ReferenceFrame::LocalWorldAligned => Motion::new(x.rotation * local.angular, x.rotation * local.linear),
+        ReferenceFrame::World => {
+            let w = x.rotation * local.angular;
+            Motion::new(w, x.rotation * local.linear + x.translation.cross(&w))
+        }
+    }
 }
 
 /// The spatial acceleration of a frame in its own axes (after [`forward_kinematics_acc`]);

@@ -24,7 +24,9 @@ pub use composite::composite_inertias;
 pub use crba::crba;
 pub use energy::{center_of_mass, kinetic_energy, potential_energy};
 pub use jacobian::{frame_jacobian, ReferenceFrame};
-pub use kinematics::{forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration, frame_velocity, update_frame_placements};
+pub use kinematics::{
+    forward_kinematics, forward_kinematics_acc, forward_kinematics_vel, frame_acceleration, frame_velocity, frame_velocity_in, update_frame_placements,
+};
 pub use rnea::{nonlinear_effects, rnea};
 
 use crate::error::{check_len, DimError};
